@@ -1,0 +1,268 @@
+"""The bullet's aerodynamic model: one place every coning calculation asks for coefficients.
+
+Sources, most trusted first:
+1. measured data in the profile (``[bullet.inertia]``, ``[bullet.aero]`` vs Mach);
+2. the geometry estimates of Boatright & Ruiz (THEORY.md §3): Iy/Ix, CLα, CDα²;
+   CD0 from the drag model and BC (THEORY.md §2);
+3. CMα backed out from Miller's Sg (THEORY.md §3) when nothing better exists.
+
+Every value carries the name of its source. Pure functions of SI inputs.
+"""
+
+from __future__ import annotations
+
+import math
+from bisect import bisect_right
+from dataclasses import dataclass, field
+from functools import cache
+
+from . import drag as _drag
+from .profile import AeroTable, Bullet, Geometry
+
+KX_INV2_DEFAULT = 9.00  # kx^-2 = m d^2 / Ix for a typical bullet (THEORY.md §6)
+
+SRC_MEASURED = "measured ([bullet.aero])"
+SRC_INERTIA = "measured ([bullet.inertia])"
+SRC_GEOMETRY = "geometry estimate (THEORY.md §3)"
+SRC_DRAG = "drag model x form factor"
+SRC_MILLER = ("backed out from Miller's Sg at the muzzle; Mach dependence of McCoy's .308 168 gr "
+              "table")
+SRC_KX_DEFAULT = "kx^-2 = 9.00 (THEORY.md §6)"
+SRC_TYPICAL_CLP = "estimate: Clp(M) of McCoy's .308 168 gr table, typical of jacketed rifle bullets"
+
+# Spin damping is similar across jacketed rifle bullets; when a profile has no Clp the spin
+# decay uses McCoy's measured curve for the paper's bullet (MEB Table 9.2) rather than a guess.
+TYPICAL_CLP = ((0.0, 0.5, 0.8, 0.85, 0.9, 0.95, 1.0, 1.05, 1.1, 1.2, 1.4, 1.6, 1.8, 2.0, 2.2, 2.5),
+               (-0.0150, -0.0125, -0.0108, -0.0107, -0.0105, -0.0103, -0.0100, -0.0099, -0.0098, -0.0095,
+                -0.0088, -0.0083, -0.0080, -0.0075, -0.0073, -0.0068))
+# Likewise the shape of CMα(M) when CMα is only known at the muzzle (from Miller's Sg).
+TYPICAL_CM_ALPHA = ((0.0, 0.5, 0.8, 0.85, 0.9, 0.95, 1.0, 1.05, 1.1, 1.2, 1.4, 1.6, 1.8, 2.0, 2.2, 2.5),
+                    (3.05, 3.26, 3.38, 3.40, 3.43, 3.45, 3.24, 3.17, 3.15, 3.12, 3.06, 2.98, 2.88, 2.79, 2.69,
+                     2.56))
+
+
+def _typical_cm_alpha_shape(mach: float, muzzle_mach: float) -> float:
+    return _column_at(*TYPICAL_CM_ALPHA, mach) / _column_at(*TYPICAL_CM_ALPHA, muzzle_mach)
+
+
+class AeroInputError(ValueError):
+    """A coefficient is needed that no source can supply; the message names the profile keys."""
+
+
+@dataclass(frozen=True)
+class Coefficients:
+    mach: float
+    cd0: float
+    cl_alpha: float
+    cm_alpha: float
+    cd_alpha2: float | None
+    cmq_cmad: float | None
+    clp: float | None
+    cmpa: float | None
+    cnpa: float
+    ix: float
+    iy: float
+    sources: dict[str, str] = field(default_factory=dict)
+
+    @property
+    def iy_over_ix(self) -> float:
+        return self.iy / self.ix
+
+
+# --- geometry estimates (Boatright & Ruiz; THEORY.md §3) -----------------------------------
+
+def full_nose_length(g: Geometry) -> float:
+    """``L_FN = RTR sqrt(R_T - 1/4) + (1 - RTR) L_N/(1 - D_M)``, ``R_T = (L_N^2 + ((1-D_M)/2)^2)/(1-D_M)``
+    (calibers)."""
+    one_m = 1.0 - g.meplat_diameter
+    r_t = (g.ogive_length**2 + (one_m / 2.0) ** 2) / one_m
+    return g.rtr * math.sqrt(r_t - 0.25) + (1.0 - g.rtr) * g.ogive_length / one_m
+
+
+def inertia_ratio_estimate(g: Geometry, mass: float, diameter: float, length_cal: float) -> float:
+    """Iy/Ix from ogive/boat-tail geometry and average density (THEORY.md §3):
+    ``LL = L - L_N + L_FN``, ``h = L_FN/LL``, ``W_calc = (pi/4) rho_avg d^3 LL (1 - 2h/3)``,
+    ``F1 = 15 - 12h + LL^2 (60 - 160h + 180h^2 - 96h^3 + 19h^4)/(3 - 2h)``,
+    ``Iy/Ix = (W/W_calc)^0.894 F1 / (30 (1 - 4h/5))``."""
+    lfn = full_nose_length(g)
+    ll = length_cal - g.ogive_length + lfn
+    h = lfn / ll
+    w_calc = math.pi / 4.0 * g.average_density * diameter**3 * ll * (1.0 - 2.0 * h / 3.0)
+    f1 = 15.0 - 12.0 * h + ll**2 * (60.0 - 160.0 * h + 180.0 * h**2 - 96.0 * h**3 + 19.0 * h**4) / (3.0 - 2.0 * h)
+    return (mass / w_calc) ** 0.894 * f1 / (30.0 * (1.0 - 4.0 * h / 5.0))
+
+
+def lift_slope_estimate(g: Geometry, mach: float) -> float:
+    """``CLα = 1.974 + 0.921 sqrt(M^2 - 1)/L_FN`` (supersonic; held at its Mach-1 value below)."""
+    m2 = max(mach * mach - 1.0, 0.0)
+    return 1.974 + 0.921 * math.sqrt(m2) / full_nose_length(g)
+
+
+def aspect_ratio(g: Geometry, length_cal: float) -> float:
+    """``AR = L - (2/3)(L_FN + L_BT (1 - D_B))`` (calibers)."""
+    return length_cal - 2.0 / 3.0 * (full_nose_length(g) + g.boattail_length * (1.0 - g.base_diameter))
+
+
+def yaw_drag_estimate(g: Geometry, length_cal: float, mach: float, cl_alpha: float) -> float:
+    """``CDα² = 1.33 (1.41 - 0.18M)(9.825 - 3.95M + (0.1458M - 0.1594) CLα^2 AR)``."""
+    ar = aspect_ratio(g, length_cal)
+    return 1.33 * (1.41 - 0.18 * mach) * (9.825 - 3.95 * mach + (0.1458 * mach - 0.1594) * cl_alpha**2 * ar)
+
+
+# --- Miller's rule and linear theory (THEORY.md §3) ----------------------------------------
+
+def miller_sg(mass: float, diameter: float, length: float, twist: float, velocity: float,
+              temperature: float, pressure: float) -> float:
+    """Miller's rule (Precision Shooting, March 2005), SI in:
+    ``Sg = 30 m / (t^2 d^3 l (1 + l^2))`` (m gr, d in, t and l in calibers)
+    ``x (V/2800)^(1/3) x ((T_F + 460)/519) (29.92/P_inHg)``."""
+    m_gr = mass / 6.479891e-5
+    d_in = diameter / 0.0254
+    t_cal = twist / diameter
+    l_cal = length / diameter
+    sg = 30.0 * m_gr / (t_cal**2 * d_in**3 * l_cal * (1.0 + l_cal**2))
+    v_fps = velocity / 0.3048
+    t_f = (temperature - 273.15) * 9.0 / 5.0 + 32.0
+    p_inhg = pressure / 3386.389
+    return sg * (v_fps / 2800.0) ** (1.0 / 3.0) * ((t_f + 460.0) / 519.0) * (29.92 / p_inhg)
+
+
+def linear_sg(ix: float, iy: float, spin: float, rho: float, area: float, diameter: float, velocity: float,
+              cm_alpha: float) -> float:
+    """McCoy MEB ch. 10: ``Sg = Ix^2 p^2 / (2 rho S d Iy V^2 CMα)``, p in rad/s (spin in rev/s here)."""
+    p = 2.0 * math.pi * spin
+    return ix**2 * p**2 / (2.0 * rho * area * diameter * iy * velocity**2 * cm_alpha)
+
+
+def cm_alpha_from_sg(sg: float, ix: float, iy: float, spin: float, rho: float, area: float, diameter: float,
+                     velocity: float) -> float:
+    """The linear-theory Sg solved for CMα (source 3 of the model)."""
+    p = 2.0 * math.pi * spin
+    return ix**2 * p**2 / (2.0 * rho * area * diameter * iy * velocity**2 * sg)
+
+
+# --- interpolation of measured tables -------------------------------------------------------
+
+@cache
+def _tabulated(machs: tuple[float, ...], values: tuple[float, ...]) -> tuple[list[float], list[float]]:
+    pts = [(m, v) for m, v in zip(machs, values) if not math.isnan(v)]
+    return [p[0] for p in pts], [p[1] for p in pts]
+
+
+def _column_at(machs: tuple[float, ...], values: tuple[float, ...], mach: float) -> float | None:
+    """Linear in Mach over the tabulated (non-NaN) points, held at the ends."""
+    ms, vs = _tabulated(machs, values)
+    if not ms:
+        return None
+    if mach <= ms[0]:
+        return vs[0]
+    if mach >= ms[-1]:
+        return vs[-1]
+    k = bisect_right(ms, mach) - 1
+    m0, m1 = ms[k], ms[k + 1]
+    return vs[k] + (vs[k + 1] - vs[k]) * (mach - m0) / (m1 - m0)
+
+
+def _measured(table: AeroTable | None, column: str, mach: float) -> float | None:
+    if table is None or column not in table.columns:
+        return None
+    return _column_at(table.mach, table.columns[column], mach)
+
+
+def drag_cd0(bullet: Bullet, mach: float) -> float:
+    """Zero-yaw drag from the drag model: ``i CD_G(M)`` or the custom table (THEORY.md §2)."""
+    if bullet.drag_table is not None and bullet.drag_model == "CUSTOM":
+        return _drag.cd_at(*bullet.drag_table, mach)
+    machs, cds = _drag.standard_table(bullet.drag_model)
+    return _drag.cd_at(machs, cds, mach, _drag.form_factor(bullet.mass, bullet.diameter, bullet.bc))
+
+
+def inertias(bullet: Bullet) -> tuple[float, float, dict[str, str]]:
+    """(Ix, Iy, sources): measured, else Ix from kx^-2 = 9.00 and Iy from the geometry Iy/Ix."""
+    if bullet.inertia is not None:
+        return bullet.inertia.ix, bullet.inertia.iy, {"ix": SRC_INERTIA, "iy": SRC_INERTIA}
+    if bullet.geometry is None:
+        raise AeroInputError(
+            "the moments of inertia are unknown: give [bullet.inertia] ix and iy, or [bullet.geometry] "
+            "(ogive_length, meplat_diameter, base_diameter, boattail_length, rtr) to estimate them")
+    ix = bullet.mass * bullet.diameter**2 / KX_INV2_DEFAULT
+    ratio = inertia_ratio_estimate(bullet.geometry, bullet.mass, bullet.diameter, bullet.length_cal)
+    return ix, ix * ratio, {"ix": SRC_KX_DEFAULT, "iy": SRC_GEOMETRY + " (Iy/Ix)"}
+
+
+@dataclass(frozen=True)
+class AeroModel:
+    """A bullet's aerodynamics, ready to be asked ``at(mach)``.
+
+    Built once per shot: the inertias are fixed, and a CMα backed out of Miller's
+    Sg is computed at the muzzle (Miller's rule is a muzzle rule) and carried to other Mach
+    numbers with the shape of McCoy's measured curve; the sources say so.
+    """
+
+    bullet: Bullet
+    ix: float
+    iy: float
+    inertia_sources: dict[str, str]
+    cm_alpha_miller: float | None  # at the muzzle Mach
+    muzzle_mach: float = 0.0
+
+    def at(self, mach: float) -> Coefficients:
+        bullet, g = self.bullet, self.bullet.geometry
+        src = dict(self.inertia_sources)
+        cd0 = _measured(bullet.aero, "cd0", mach)
+        if cd0 is not None:
+            src["cd0"] = SRC_MEASURED
+        else:
+            cd0 = drag_cd0(bullet, mach)
+            src["cd0"] = SRC_DRAG + (f" ({bullet.drag_model})" if bullet.drag_model != "CUSTOM"
+                                     else " (custom table)")
+        cla = _measured(bullet.aero, "cl_alpha", mach)
+        if cla is not None:
+            src["cl_alpha"] = SRC_MEASURED
+        elif g is not None:
+            cla = lift_slope_estimate(g, mach)
+            src["cl_alpha"] = SRC_GEOMETRY
+        else:
+            raise AeroInputError(
+                "the lift slope CLα is unknown: give [bullet.aero] mach and cl_alpha, or [bullet.geometry] "
+                "(ogive_length, meplat_diameter, base_diameter, boattail_length, rtr)")
+        cma = _measured(bullet.aero, "cm_alpha", mach)
+        if cma is not None:
+            src["cm_alpha"] = SRC_MEASURED
+        else:
+            cma = self.cm_alpha_miller * _typical_cm_alpha_shape(mach, self.muzzle_mach)
+            src["cm_alpha"] = SRC_MILLER
+        cda2 = _measured(bullet.aero, "cd_alpha2", mach)
+        if cda2 is not None:
+            src["cd_alpha2"] = SRC_MEASURED
+        elif g is not None:
+            cda2 = yaw_drag_estimate(g, bullet.length_cal, mach, cla)
+            src["cd_alpha2"] = SRC_GEOMETRY
+        else:
+            src["cd_alpha2"] = "unknown (needs [bullet.aero] cd_alpha2 or [bullet.geometry])"
+        extra = {}
+        for col in ("cmq_cmad", "clp", "cmpa"):
+            v = _measured(bullet.aero, col, mach)
+            extra[col] = v
+            src[col] = SRC_MEASURED if v is not None else f"not given (needs [bullet.aero] {col})"
+        if extra["clp"] is None:
+            extra["clp"] = _column_at(TYPICAL_CLP[0], TYPICAL_CLP[1], mach)
+            src["clp"] = SRC_TYPICAL_CLP
+        cnpa = _measured(bullet.aero, "cnpa", mach)
+        src["cnpa"] = SRC_MEASURED if cnpa is not None else "not given: taken as 0"
+        return Coefficients(mach=mach, cd0=cd0, cl_alpha=cla, cm_alpha=cma, cd_alpha2=cda2,
+                            cnpa=cnpa if cnpa is not None else 0.0, ix=self.ix, iy=self.iy, sources=src, **extra)
+
+
+def build(bullet: Bullet, twist: float, muzzle_velocity: float, rho: float, temperature: float,
+          pressure: float, speed_of_sound: float) -> AeroModel:
+    """The aerodynamic model of a bullet fired at ``muzzle_velocity`` from ``twist`` (m/turn)."""
+    ix, iy, src = inertias(bullet)
+    cma = None
+    if bullet.aero is None or "cm_alpha" not in bullet.aero.columns:
+        area = math.pi * bullet.diameter**2 / 4.0
+        sg_m = miller_sg(bullet.mass, bullet.diameter, bullet.length, twist, muzzle_velocity, temperature,
+                         pressure)
+        cma = cm_alpha_from_sg(sg_m, ix, iy, muzzle_velocity / twist, rho, area, bullet.diameter,
+                               muzzle_velocity)
+    return AeroModel(bullet, ix, iy, src, cma, muzzle_velocity / speed_of_sound)

@@ -1,0 +1,75 @@
+"""Air: the ICAO standard atmosphere with station conditions and humidity (THEORY.md §1).
+
+Pure functions on SI floats: temperature in K, pressure in Pa, relative humidity
+as a fraction 0..1, altitude in metres (geometric, converted to geopotential).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+T0 = 288.15  # K, ICAO sea level (59 degF)
+P0 = 101325.0  # Pa (29.921 inHg)
+RHO0 = 1.2250  # kg/m^3 (0.0764742 lbm/ft^3)
+LAPSE = 0.0065  # K/m (0.00356616 degF/ft), valid to 11 km (36,090 ft)
+R_AIR = 287.05287  # J/(kg K)
+GAMMA = 1.4
+G0 = 9.80665
+EARTH_RADIUS = 6356766.0  # m, for geopotential altitude
+TROPOPAUSE = 11000.0  # m geopotential
+PRESSURE_EXPONENT = G0 / (LAPSE * R_AIR)  # 5.25588
+DENSITY_EXPONENT = PRESSURE_EXPONENT - 1.0  # 4.25588
+INHG = 3386.389
+
+
+@dataclass(frozen=True)
+class Air:
+    """Station conditions, SI."""
+
+    temperature: float  # K
+    pressure: float  # Pa, station (not corrected to sea level)
+    humidity: float = 0.0  # relative, 0..1
+    altitude: float = 0.0  # m above sea level
+
+
+def geopotential(altitude: float) -> float:
+    return EARTH_RADIUS * altitude / (EARTH_RADIUS + altitude)
+
+
+def icao(altitude: float = 0.0) -> Air:
+    """ICAO standard air at a geometric altitude below the tropopause (THEORY.md §1)."""
+    h = geopotential(altitude)
+    if h > TROPOPAUSE:
+        raise ValueError("altitude above the ICAO troposphere (36,090 ft) is not supported")
+    t = T0 - LAPSE * h
+    return Air(temperature=t, pressure=P0 * (t / T0) ** PRESSURE_EXPONENT, humidity=0.0, altitude=altitude)
+
+
+def saturation_vapour_pressure(temperature: float) -> float:
+    """Saturation vapour pressure over water in Pa (Buck 1981), T in K."""
+    c = temperature - 273.15
+    return 611.21 * math.exp((18.678 - c / 234.5) * (c / (257.14 + c)))
+
+
+def _vapour_fraction(air: Air) -> float:
+    """RH% * e_s / 29.92 inHg of McCoy's humidity corrections, as a fraction of P0 (MEB pp. 167-169)."""
+    return air.humidity * saturation_vapour_pressure(air.temperature) / P0
+
+
+def density(air: Air) -> float:
+    """Air density in kg/m^3: dry-air gas law at the station, times McCoy's humidity factor
+    ``1 - 0.00378 RH% e_s/29.92`` (THEORY.md §1)."""
+    dry = air.pressure / (R_AIR * air.temperature)
+    return dry * (1.0 - 0.378 * _vapour_fraction(air))
+
+
+def speed_of_sound(air: Air) -> float:
+    """Speed of sound in m/s: sqrt(gamma R T) (= 49.0223 sqrt(T degR) ft/s), times McCoy's
+    humidity factor ``1 + 0.0014 RH% e_s/29.92`` (THEORY.md §1)."""
+    return math.sqrt(GAMMA * R_AIR * air.temperature) * (1.0 + 0.14 * _vapour_fraction(air))
+
+
+def density_ratio(air: Air) -> float:
+    """Density relative to ICAO sea level, rho/rho0."""
+    return density(air) / RHO0

@@ -1,0 +1,66 @@
+"""Drag: the standard drag functions G1 G2 G5 G6 G7 G8 GI GS, or a custom CD table.
+
+THEORY.md §2: form factor ``i = (W_lb/d_in^2)/BC`` and ``CD(M) = i * CD_G(M)``.
+Tables are read lazily from the shipped CSV the first time one is asked for.
+"""
+
+from __future__ import annotations
+
+import csv
+from bisect import bisect_right
+from functools import cache
+from importlib import resources
+
+from .units import INCH, LB
+
+STANDARD_MODELS = ("G1", "G2", "G5", "G6", "G7", "G8", "GI", "GS")
+BC_UNIT = LB / INCH**2  # kg/m^2 per (lb/in^2): ballistic coefficients are quoted in lb/in^2
+
+
+@cache
+def _all_tables() -> dict[str, tuple[tuple[float, ...], tuple[float, ...]]]:
+    rows: dict[str, list[tuple[float, float]]] = {}
+    with resources.files("coning").joinpath("data/drag_functions.csv").open(encoding="utf-8") as fh:
+        for rec in csv.DictReader(fh):
+            rows.setdefault(rec["table"].upper(), []).append((float(rec["mach"]), float(rec["cd"])))
+    return {k: (tuple(m for m, _ in sorted(v)), tuple(c for _, c in sorted(v))) for k, v in rows.items()}
+
+
+def standard_table(model: str) -> tuple[tuple[float, ...], tuple[float, ...]]:
+    """(mach, cd) of a standard drag function."""
+    return _all_tables()[model.upper()]
+
+
+def form_factor(mass: float, diameter: float, bc: float) -> float:
+    """``i = (W/d^2)/BC`` with W/d^2 the sectional density; all SI (BC in kg/m^2)."""
+    return (mass / diameter**2) / bc
+
+
+def bc_si(bc_lb_in2: float) -> float:
+    return bc_lb_in2 * BC_UNIT
+
+
+def interpolator(machs, cds, scale: float = 1.0):
+    """A scalar ``cd(M)``: linear between table points, held constant beyond the ends."""
+    m = [float(v) for v in machs]
+    c = [float(v) * scale for v in cds]
+    slope = [(c[k + 1] - c[k]) / (m[k + 1] - m[k]) for k in range(len(m) - 1)]
+    lo, hi, c_lo, c_hi = m[0], m[-1], c[0], c[-1]
+    last = len(m) - 2
+
+    def cd(mach: float) -> float:
+        if mach <= lo:
+            return c_lo
+        if mach >= hi:
+            return c_hi
+        k = bisect_right(m, mach) - 1
+        if k > last:
+            k = last
+        return c[k] + slope[k] * (mach - m[k])
+
+    return cd
+
+
+def cd_at(machs, cds, mach: float, scale: float = 1.0) -> float:
+    return interpolator(machs, cds, scale)(mach)
+

@@ -1,0 +1,123 @@
+"""Yaw of repose and spin drift (paper § "Analysis of the Spin-Drift", Eqs 47-69; THEORY.md §5).
+
+Spin drift is positive to the right: toward the twist (right for RH, left for LH).
+Three methods:
+- ``firing_point``: Boatright & Ruiz's empirical ScF set; SD = ScF |drop from the bore axis|.
+- ``coning_integration``: the adjusted-classic yaw of repose β_R(t) = g/(2 f2(t) V(t)) (Eq 66),
+  its lift q S CLα β_R (Eq 67) integrated twice along the solved trajectory (Eqs 68-69).
+- ``litz``: 1.25 (Sg + 1.2) TOF^1.83 inches (Applied Ballistics 3e p. 423).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from . import aero as _aero
+from .stability import spin_history, stability_ratio
+
+G = 9.80665
+V_2600FPS = 2600 * 0.3048
+INCH = 0.0254
+BC_UNIT = 0.45359237 / INCH**2
+
+
+def classic_yaw_of_repose(g: float, f2: float, velocity: float) -> float:
+    """McCoy MEB Eq 10.83 (paper Eqs 49-55): ``β_R = P G/M = g/(ω2 V)``, ω2 = 2π f2."""
+    return g / (2.0 * math.pi * f2 * velocity)
+
+
+def adjusted_yaw_of_repose(g: float, f2: float, velocity: float) -> float:
+    """Paper Eq 66: ``β_R = g/(2 f2 V) = π P G/M`` (the "adjusted classic" form)."""
+    return g / (2.0 * f2 * velocity)
+
+
+@dataclass(frozen=True)
+class FiringPointScF:
+    t_ss: float  # s, time to Mach 1.2
+    v_t: float  # m/s, velocity at Mach 1.2
+    k_v: float
+    k_omega: float
+    s: float
+    iy_over_ix: float
+    ratio: float
+    f2: float  # Hz at the muzzle
+    yaw_of_repose: float  # rad
+    qts: float  # N
+    cl0: float
+    cl: float
+    scf: float
+    bc_g7: float  # kg/m^2 used for CL0
+
+
+def firing_point_scf(*, v0: float, v_t: float, t_ss: float, diameter: float, twist: float,
+                     iy_over_ix: float, sg: float, rho: float, mass: float, cl_alpha_muzzle: float,
+                     bc_g7: float, g: float = G) -> FiringPointScF:
+    """Boatright & Ruiz, *Calculating Yaw of Repose and Spin Drift for Firing Point Conditions* (2018),
+    steps 1-6 of THEORY.md §5 (an empirical set: use it whole):
+    ``k_V = ln(V_T/V0)``, ``k_ω = -(0.585 + 0.0321/d_in) t_ss``, ``s = k_V + k_ω``;
+    ``β_R = -g twist (Iy/Ix)(R+1)(e^-s - 1)/(V0^2 s)``; ``QTS = S (rho/2) V_T^2``;
+    ``CL0 = CLα(M0) sqrt(0.2720/BC_G7)``, ``CL = CL0 exp(-0.3711 (V0/2600)^2 (1.430/t_ss))``;
+    ``ScF = 0.388132 QTS β_R CL / W``."""
+    ratio = stability_ratio(sg)
+    k_v = math.log(v_t / v0)
+    a, b = 0.585, 0.0321 * INCH
+    k_w = -(a + b / diameter) * t_ss
+    s = k_v + k_w
+    beta = -g * twist * iy_over_ix * (ratio + 1.0) * (math.exp(-s) - 1.0) / (v0**2 * s)
+    area = math.pi * diameter**2 / 4.0
+    qts = area * rho / 2.0 * v_t**2
+    cl0 = cl_alpha_muzzle * math.sqrt(0.2720 / (bc_g7 / BC_UNIT))
+    cl = cl0 * math.exp(-0.3711 * (v0 / V_2600FPS) ** 2 * (1.430 / t_ss))
+    scf = 0.388132 * qts * beta * cl / (mass * g)
+    f2 = v0 / twist / iy_over_ix / (ratio + 1.0)
+    return FiringPointScF(t_ss=t_ss, v_t=v_t, k_v=k_v, k_omega=k_w, s=s, iy_over_ix=iy_over_ix, ratio=ratio,
+                          f2=f2, yaw_of_repose=beta, qts=qts, cl0=cl0, cl=cl, scf=scf, bc_g7=bc_g7)
+
+
+def litz_drift(sg: float, time_of_flight: float) -> float:
+    """Litz (Applied Ballistics 3e p. 423): ``SD[in] = 1.25 (Sg + 1.2) TOF^1.83``, returned in metres."""
+    return 1.25 * (sg + 1.2) * time_of_flight**1.83 * INCH
+
+
+@dataclass(frozen=True)
+class ConingSample:
+    time: float
+    spin: float  # rev/s
+    sg: float
+    f2: float
+    yaw_of_repose: float  # adjusted classic, rad
+    yaw_of_repose_classic: float
+    lateral_velocity: float
+    drift: float  # m, magnitude (toward the twist)
+
+
+def coning_integration(times, velocities, machs, densities, model: _aero.AeroModel, spin0: float,
+                       sg_scale: float = 1.0, g: float = G) -> list[ConingSample]:
+    """Paper Eqs 56-69 along a solved trajectory (samples in time order, from the muzzle):
+    spin p(t) from the spin-damping moment (``stability.spin_history``);
+    Sg(t) by linear theory with CMα(M) (times ``sg_scale`` when a measured muzzle Sg was given);
+    f2(t) = (Ix/Iy) p/(R+1); β_R(t) = g/(2 f2 V) (Eq 66); lateral acceleration
+    q S CLα β_R/m (Eq 67), integrated to V_R (Eq 68) and SD (Eq 69) by the trapezoid rule."""
+    b = model.bullet
+    area = math.pi * b.diameter**2 / 4.0
+    spins = spin_history(times, velocities, machs, densities, model, spin0)
+    out: list[ConingSample] = []
+    prev = None
+    vr = sd = 0.0
+    for t, v, m, rho, p in zip(times, velocities, machs, densities, spins):
+        c = model.at(m)
+        sg = _aero.linear_sg(c.ix, c.iy, p, rho, area, b.diameter, v, c.cm_alpha) * sg_scale
+        f2 = c.ix / c.iy * p / (stability_ratio(sg) + 1.0)
+        beta = adjusted_yaw_of_repose(g, f2, v)
+        acc = 0.5 * rho * v * v * area * c.cl_alpha * beta / b.mass
+        if prev is not None:
+            dt = t - prev[0]
+            vr_new = vr + 0.5 * (acc + prev[1]) * dt
+            sd += 0.5 * (vr + vr_new) * dt
+            vr = vr_new
+        out.append(ConingSample(time=t, spin=p, sg=sg, f2=f2, yaw_of_repose=beta,
+                                yaw_of_repose_classic=classic_yaw_of_repose(g, f2, v), lateral_velocity=vr,
+                                drift=sd))
+        prev = (t, acc)
+    return out

@@ -1,0 +1,108 @@
+"""Crosswind aerodynamic jump (paper § "The Crosswind Aerodynamic Jump", Eqs 24-45; THEORY.md §4).
+
+Signs: angles positive = up (vertical) and right (horizontal). ``crosswind`` is the
+component blowing toward the right (positive for a wind from the left, 9 o'clock).
+``twist_sign`` is +1 for right-hand twist. For RH twist a wind from the left jumps the
+bullet down, from the right up; left-hand twist reverses both. The horizontal jump is
+downwind for either twist.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+ESTABLISHMENT_DISTANCE = 9.144  # m (10 yd): the jump is established within about the first 10 yd
+
+
+def crosswind_component(wind_speed: float, wind_from: float) -> float:
+    """Component of the wind blowing toward the right of the LOS (m/s); from the left is positive."""
+    return -wind_speed * math.sin(wind_from)
+
+
+def nutation_cycles(ratio: float) -> int:
+    """Paper Eq 33: ``N = floor((R - 1)/4) + 1`` relative nutation cycles."""
+    return int(math.floor((ratio - 1.0) / 4.0)) + 1
+
+
+def mean_vertical_yaw(gamma0: float, ratio: float, n: int) -> float:
+    """Paper Eq 37: ``φ̄ = γ0 (R^2 - 1)/(2π N R) (1 - cos(2π N/(R - 1)))``."""
+    return gamma0 * (ratio**2 - 1.0) / (2.0 * math.pi * n * ratio) * (1.0 - math.cos(2.0 * math.pi * n / (ratio - 1.0)))
+
+
+def mean_horizontal_yaw(gamma0: float, ratio: float, n: int) -> float:
+    """In-plane companion of Eq 37, ``γ0 (R^2 - 1)/(2π N R) sin(2π N/(R - 1))``, which reproduces the
+    paper's Eq 45 (0.1129 mrad); Eq 44 as printed gives 0.074 mrad and does not (THEORY.md §4)."""
+    return gamma0 * (ratio**2 - 1.0) / (2.0 * math.pi * n * ratio) * math.sin(2.0 * math.pi * n / (ratio - 1.0))
+
+
+@dataclass(frozen=True)
+class ConingJump:
+    gamma0: float  # rad, |W|/V
+    ratio: float
+    cycles: int
+    tn: float  # s
+    qs: float  # N
+    mean_vertical_yaw: float  # rad (magnitude)
+    mean_horizontal_yaw: float
+    impulse: float  # N s, signed (negative = down)
+    vertical: float  # rad, signed
+    horizontal: float  # rad, signed (downwind)
+
+
+def coning_jump(crosswind: float, velocity: float, mass: float, ratio: float, tn: float, qs: float,
+                cl_alpha: float, cd: float, twist_sign: int) -> ConingJump:
+    """The coning-theory jump, Eqs 24-40: ``γ0 = W/V`` (Eq 24, 30); ``N`` (Eq 33); ``φ̄`` (Eq 37);
+    impulse ``J_V = N T_N q S (CLα + CD) sin φ̄`` (Eq 39); jump ``A_JV = J_V/(m V)`` (Eq 40);
+    the horizontal jump from the same impulse with the in-plane mean yaw (Eq 45)."""
+    gamma0 = abs(crosswind) / velocity
+    n = nutation_cycles(ratio)
+    phi_v = mean_vertical_yaw(gamma0, ratio, n)
+    phi_h = mean_horizontal_yaw(gamma0, ratio, n)
+    force = n * tn * qs * (cl_alpha + cd)
+    side = math.copysign(1.0, crosswind) if crosswind else 0.0
+    impulse_v = -twist_sign * side * force * math.sin(phi_v)
+    impulse_h = side * force * math.sin(phi_h)
+    mv = mass * velocity
+    return ConingJump(gamma0=gamma0, ratio=ratio, cycles=n, tn=tn, qs=qs, mean_vertical_yaw=phi_v,
+                      mean_horizontal_yaw=phi_h, impulse=impulse_v, vertical=impulse_v / mv,
+                      horizontal=impulse_h / mv)
+
+
+def mccoy_jump(crosswind: float, velocity: float, kx2: float, cl_alpha: float, cm_alpha: float,
+               twist_cal: float, twist_sign: int) -> float:
+    """McCoy MEB Eq 12.98: ``J_A = -kx^2 (CLα/CMα)(2π/n)(W/V)``, n = twist in calibers, kx^2 = Ix/(m d^2).
+    Pass ``cl_alpha + cd`` for the paper's CLα + CD adjusted form."""
+    return -twist_sign * kx2 * (cl_alpha / cm_alpha) * (2.0 * math.pi / twist_cal) * (crosswind / velocity)
+
+
+LITZ_MOA_PER_MPH = 0.000290888208665722 / 0.44704  # 1 MOA in rad, per mph in m/s
+
+
+def litz_jump(crosswind: float, sg: float, length_cal: float, twist_sign: int) -> float:
+    """Litz, Applied Ballistics 3e p. 422: ``(0.01 Sg - 0.0024 L_cal + 0.032)`` MOA per mph of crosswind."""
+    return -twist_sign * (0.01 * sg - 0.0024 * length_cal + 0.032) * LITZ_MOA_PER_MPH * crosswind
+
+
+@dataclass(frozen=True)
+class FiringPointJump:
+    cl_alpha: float
+    cd0: float
+    cd: float
+    vertical: float  # rad, signed
+
+
+def firing_point_jump(crosswind: float, velocity: float, mass: float, ratio: float, tn: float, qs: float,
+                      cl_alpha_geometry: float, cd0: float, cd_alpha2: float, twist_sign: int) -> FiringPointJump:
+    """Boatright & Ruiz, *Calculating Aerodynamic Jump for Firing Point Conditions* (2018):
+    CLα from the geometry estimate, ``CD = CD0 + (γ0 R/(R - 1))^2 CDα²`` (yaw drag at the first
+    maximum yaw), then Eqs 37-40 as in ``coning_jump`` (THEORY.md §4)."""
+    gamma0 = abs(crosswind) / velocity
+    cd = cd0 + (gamma0 * ratio / (ratio - 1.0)) ** 2 * cd_alpha2
+    j = coning_jump(crosswind, velocity, mass, ratio, tn, qs, cl_alpha_geometry, cd, twist_sign)
+    return FiringPointJump(cl_alpha=cl_alpha_geometry, cd0=cd0, cd=cd, vertical=j.vertical)
+
+
+def impact_offset(jump_angle: float, distance: float) -> float:
+    """Vertical offset at a range: ``A (X - 10 yd)``, zero inside the establishment distance."""
+    return jump_angle * max(distance - ESTABLISHMENT_DISTANCE, 0.0)

@@ -1,0 +1,589 @@
+"""TOML profiles (schema version 1) -> validated dataclasses of SI floats.
+
+Every problem found is collected, so ``coning profile validate`` can list them
+all at once; other commands report the first. Each problem names the file, the
+dotted key and the expected form.
+"""
+
+from __future__ import annotations
+
+import difflib
+import math
+import os
+import tomllib
+from dataclasses import dataclass, field
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+from . import units as U
+from .atmosphere import Air, icao
+from .drag import STANDARD_MODELS, bc_si
+
+SCHEMA_VERSION = 1
+DEFAULT_PROFILE = "paper-308-168"
+AERO_COLUMNS = ("cd0", "cl_alpha", "cm_alpha", "cd_alpha2", "cmq_cmad", "clp", "cmpa", "cnpa")
+
+
+class ProfileError(ValueError):
+    """One or more problems in a profile; ``problems`` holds one line each."""
+
+    def __init__(self, problems: list[str]):
+        self.problems = problems
+        super().__init__(problems[0] if len(problems) == 1 else
+                         f"{problems[0]} (and {len(problems) - 1} more; see `coning profile validate`)")
+
+
+@dataclass(frozen=True)
+class Geometry:
+    """Bullet shape in calibers (THEORY.md §3), average density in kg/m^3."""
+
+    ogive_length: float
+    meplat_diameter: float
+    base_diameter: float
+    boattail_length: float
+    rtr: float
+    average_density: float
+
+
+@dataclass(frozen=True)
+class Inertia:
+    ix: float  # kg m^2, axial
+    iy: float  # kg m^2, transverse (about the CG)
+
+
+@dataclass(frozen=True)
+class AeroTable:
+    """Measured coefficients vs Mach; NaN where a column is not tabulated at that Mach."""
+
+    mach: tuple[float, ...]
+    columns: dict[str, tuple[float, ...]]
+
+
+@dataclass(frozen=True)
+class Bullet:
+    name: str
+    mass: float
+    diameter: float
+    length: float
+    drag_model: str  # one of STANDARD_MODELS or "CUSTOM"
+    bc: float | None  # kg/m^2 (None for a custom table)
+    drag_table: tuple[tuple[float, ...], tuple[float, ...]] | None
+    geometry: Geometry | None = None
+    inertia: Inertia | None = None
+    aero: AeroTable | None = None
+    max_spin: float | None = None  # rev/s the jacket survives
+
+    @property
+    def length_cal(self) -> float:
+        return self.length / self.diameter
+
+
+@dataclass(frozen=True)
+class Rifle:
+    name: str
+    muzzle_velocity: float
+    twist: float  # m per turn, > 0
+    twist_sign: int  # +1 right-hand, -1 left-hand
+    sight_height: float
+    zero_range: float
+    click: float | None = None  # rad per click
+    scope_unit: str = "moa"  # "moa" or "mil"
+
+
+@dataclass(frozen=True)
+class Wind:
+    speed: float = 0.0
+    direction: float = 0.0  # from, clockwise from a head wind, rad
+
+
+@dataclass(frozen=True)
+class TableSpec:
+    ranges: tuple[float, ...]
+    units: str
+    look_angle: float = 0.0
+    explicit_ranges: bool = False
+
+
+@dataclass(frozen=True)
+class Profile:
+    name: str
+    source: str
+    bullet: Bullet
+    rifle: Rifle
+    air: Air
+    wind: Wind
+    table: TableSpec
+    raw: dict = field(repr=False, default_factory=dict)
+    defaults: tuple[str, ...] = ()  # dotted keys filled from defaults
+
+
+# --- schema -----------------------------------------------------------------------------------
+
+# kind: ("q", dimension) quantity with unit; "num" positive number; "frac" number; "str"; "table"; ...
+_SCHEMA: dict[str, Any] = {
+    "schema": "int",
+    "name": "str",
+    "description": "str",
+    "bullet": {
+        "name": "str", "weight": ("q", "mass"), "diameter": ("q", "length"), "length": ("q", "length"),
+        "drag_model": "str", "bc": "num", "max_spin": ("q", "spin"),
+        "drag_table": {"mach": "list", "cd": "list"},
+        "geometry": {"ogive_length": "num", "meplat_diameter": "num", "base_diameter": "num",
+                     "boattail_length": "num", "rtr": "num", "average_density": ("q", "density")},
+        "inertia": {"ix": ("q", "inertia"), "iy": ("q", "inertia")},
+        "aero": {"mach": "list", "source": "str", **{c: "list" for c in AERO_COLUMNS}},
+    },
+    "rifle": {
+        "name": "str", "muzzle_velocity": ("q", "velocity"), "twist": ("q", "length"), "twist_direction": "str",
+        "sight_height": ("q", "length"), "zero_range": ("q", "length"), "click": ("q", "angle"),
+        "scope_unit": "str",
+    },
+    "atmosphere": {
+        "standard": "str", "temperature": ("q", "temperature"), "pressure": ("q", "pressure"),
+        "humidity": "frac", "altitude": ("q", "length"),
+    },
+    "wind": {"speed": ("q", "velocity"), "from": "direction"},
+    "table": {"start": ("q", "length"), "stop": ("q", "length"), "step": ("q", "length"), "ranges": "list",
+              "units": "str", "look_angle": ("q", "angle")},
+}
+
+_REQUIRED = {
+    "bullet": ("weight", "diameter", "length", "drag_model"),
+    "rifle": ("muzzle_velocity", "twist", "twist_direction", "sight_height", "zero_range"),
+}
+
+
+class _Reader:
+    def __init__(self, source: str, origins: dict[str, str] | None = None):
+        self.source = source
+        self.origins = origins or {}
+        self.problems: list[str] = []
+
+    def where(self, key: str) -> str:
+        return self.origins.get(key, f"{self.source}: {key}")
+
+    def problem(self, key: str, message: str) -> None:
+        self.problems.append(f"{self.where(key)}: {message}")
+
+    def check_keys(self, table: dict, schema: dict, prefix: str) -> None:
+        for k, v in table.items():
+            key = f"{prefix}{k}"
+            if k not in schema:
+                close = difflib.get_close_matches(k, list(schema), n=1)
+                hint = f"; did you mean {close[0]!r}?" if close else f"; expected one of: {', '.join(schema)}"
+                self.problem(key, f"unknown key{hint}")
+            elif isinstance(schema[k], dict):
+                if not isinstance(v, dict):
+                    self.problem(key, f"expected a table [{key}], got {type(v).__name__}")
+                else:
+                    self.check_keys(v, schema[k], key + ".")
+
+    def quantity(self, table: dict, key: str, prefix: str, dimension: str, *, positive: bool = False,
+                 default: float | None = None, allow_zero: bool = True) -> float | None:
+        dotted = prefix + key
+        if key not in table:
+            return default
+        try:
+            value = U.parse(table[key], dimension)
+        except U.UnitError as exc:
+            self.problem(dotted, str(exc))
+            return default
+        if positive and not (value > 0 or (allow_zero and value == 0 and dimension != "mass")):
+            self.problem(dotted, f"must be positive, got {table[key]!r}")
+            return default
+        return value
+
+    def number(self, table: dict, key: str, prefix: str, *, positive: bool = True,
+               default: float | None = None) -> float | None:
+        dotted = prefix + key
+        if key not in table:
+            return default
+        v = table[key]
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+            self.problem(dotted, f"expected a number, got {v!r}")
+            return default
+        if positive and v <= 0:
+            self.problem(dotted, f"must be positive, got {v!r}")
+            return default
+        return float(v)
+
+    def array(self, table: dict, key: str, prefix: str, *, allow_nan: bool = False) -> tuple[float, ...] | None:
+        dotted = prefix + key
+        v = table.get(key)
+        if v is None:
+            return None
+        if not isinstance(v, list) or not v or not all(
+                isinstance(e, (int, float)) and not isinstance(e, bool) for e in v):
+            self.problem(dotted, "expected a non-empty array of numbers, e.g. [0.5, 1.0, 2.0]")
+            return None
+        if not allow_nan and not all(math.isfinite(e) for e in v):
+            self.problem(dotted, "expected finite numbers (nan is allowed only in [bullet.aero] columns)")
+            return None
+        return tuple(float(e) for e in v)
+
+
+def _require(r: _Reader, data: dict, section: str) -> dict:
+    t = data.get(section)
+    if t is None:
+        r.problem(section, f"missing table [{section}]")
+        return {}
+    if not isinstance(t, dict):
+        return {}
+    for k in _REQUIRED.get(section, ()):
+        if k not in t:
+            r.problem(f"{section}.{k}", "missing required key"
+                      + (f", e.g. {section}.{k} = {_EXAMPLES[k]}" if k in _EXAMPLES else ""))
+    return t
+
+
+_EXAMPLES = {"weight": '"168 gr"', "diameter": '"0.308 in"', "length": '"1.226 in"', "drag_model": '"G7"',
+             "bc": "0.218", "muzzle_velocity": '"2800 ft/s"', "twist": '"12 in"', "twist_direction": '"right"',
+             "sight_height": '"1.5 in"', "zero_range": '"100 yd"'}
+
+
+_MAY_BE_ZERO = ("meplat_diameter", "boattail_length")  # a pointed or flat-based bullet
+
+
+def _twist_text(v: Any) -> Any:
+    """Accept the gunsmith's "1:12 in" and "1 in 12 in" forms as a length per turn."""
+    if isinstance(v, str):
+        s = v.strip()
+        for lead in ("1:", "1 in "):
+            if s.startswith(lead):
+                return s[len(lead):]
+    return v
+
+
+def parse_profile(data: dict, source: str, origins: dict[str, str] | None = None) -> Profile:
+    """Validate a decoded TOML document and convert it to SI dataclasses."""
+    r = _Reader(source, origins)
+    defaults: list[str] = []
+    r.check_keys(data, _SCHEMA, "")
+    schema = data.get("schema", SCHEMA_VERSION)
+    if schema != SCHEMA_VERSION:
+        r.problem("schema", f"unsupported schema version {schema!r}; this coning reads schema = 1")
+
+    b = _require(r, data, "bullet")
+    mass = r.quantity(b, "weight", "bullet.", "mass", positive=True, allow_zero=False)
+    diameter = r.quantity(b, "diameter", "bullet.", "length", positive=True, allow_zero=False)
+    length = r.quantity(b, "length", "bullet.", "length", positive=True, allow_zero=False)
+    model = b.get("drag_model")
+    drag_table = None
+    bc = None
+    if model is not None:
+        if not isinstance(model, str) or model.upper() not in (*STANDARD_MODELS, "CUSTOM"):
+            close = difflib.get_close_matches(str(model).upper(), [*STANDARD_MODELS, "CUSTOM"], n=1)
+            r.problem("bullet.drag_model", f"unknown drag model {model!r}; expected one of "
+                      f"{', '.join(STANDARD_MODELS)} or custom" + (f" (did you mean {close[0]!r}?)" if close else ""))
+            model = None
+        else:
+            model = model.upper()
+    if model == "CUSTOM":
+        dt = b.get("drag_table")
+        if not isinstance(dt, dict):
+            r.problem("bullet.drag_table", "drag_model = \"custom\" needs a table [bullet.drag_table] "
+                      "with arrays mach = [...] and cd = [...]")
+        else:
+            machs = r.array(dt, "mach", "bullet.drag_table.")
+            cds = r.array(dt, "cd", "bullet.drag_table.")
+            if machs and cds:
+                if len(machs) != len(cds) or len(machs) < 2:
+                    r.problem("bullet.drag_table", "mach and cd must have the same length (at least 2)")
+                elif any(b2 <= a2 for a2, b2 in zip(machs, machs[1:])):
+                    r.problem("bullet.drag_table.mach", "must be strictly increasing")
+                elif any(c <= 0 for c in cds):
+                    r.problem("bullet.drag_table.cd", "must be positive")
+                else:
+                    drag_table = (machs, cds)
+        if "bc" in b:
+            bc_v = r.number(b, "bc", "bullet.")
+            bc = bc_si(bc_v) if bc_v else None
+    elif model is not None:
+        if "bc" not in b:
+            r.problem("bullet.bc", f"missing required key for drag_model = {model!r}, e.g. bullet.bc = 0.218 "
+                      "(lb/in^2)")
+        else:
+            bc_v = r.number(b, "bc", "bullet.")
+            bc = bc_si(bc_v) if bc_v else None
+    max_spin = r.quantity(b, "max_spin", "bullet.", "spin", positive=True, allow_zero=False)
+
+    geometry = None
+    g = b.get("geometry")
+    if isinstance(g, dict):
+        vals = {k: r.number(g, k, "bullet.geometry.", positive=k not in _MAY_BE_ZERO) for k in
+                ("ogive_length", "meplat_diameter", "base_diameter", "boattail_length", "rtr")}
+        for k in _MAY_BE_ZERO:
+            if vals[k] is not None and vals[k] < 0:
+                r.problem(f"bullet.geometry.{k}", f"must not be negative, got {vals[k]!r}")
+                vals[k] = None
+        dens = r.quantity(g, "average_density", "bullet.geometry.", "density", positive=True, allow_zero=False)
+        if dens is None and "average_density" not in g:
+            dens = U.parse("2750 gr/in^3", "density")
+            defaults.append("bullet.geometry.average_density")
+        missing = [k for k, v in vals.items() if v is None and k not in g]
+        if missing:
+            r.problem("bullet.geometry", "missing " + ", ".join(f"bullet.geometry.{k}" for k in missing))
+        elif all(v is not None for v in vals.values()) and dens is not None:
+            if vals["meplat_diameter"] >= 1:
+                r.problem("bullet.geometry.meplat_diameter", "must be below 1 caliber")
+            else:
+                geometry = Geometry(average_density=dens, **vals)
+
+    inertia = None
+    it = b.get("inertia")
+    if isinstance(it, dict):
+        ix = r.quantity(it, "ix", "bullet.inertia.", "inertia", positive=True, allow_zero=False)
+        iy = r.quantity(it, "iy", "bullet.inertia.", "inertia", positive=True, allow_zero=False)
+        if ix is not None and iy is not None:
+            inertia = Inertia(ix, iy)
+        elif "ix" not in it or "iy" not in it:
+            r.problem("bullet.inertia", "needs both ix and iy, e.g. ix = \"0.000247 lb*in^2\"")
+
+    aero = None
+    a = b.get("aero")
+    if isinstance(a, dict):
+        machs = r.array(a, "mach", "bullet.aero.")
+        cols = {}
+        for c in AERO_COLUMNS:
+            if c in a:
+                arr = r.array(a, c, "bullet.aero.", allow_nan=True)
+                if arr is not None and machs is not None and len(arr) != len(machs):
+                    r.problem(f"bullet.aero.{c}", f"has {len(arr)} values for {len(machs)} mach values")
+                elif arr is not None:
+                    cols[c] = arr
+        if machs is None and "mach" not in a:
+            r.problem("bullet.aero.mach", "missing; [bullet.aero] needs mach = [...] and columns of the same length")
+        elif machs is not None:
+            if any(y <= x for x, y in zip(machs, machs[1:])):
+                r.problem("bullet.aero.mach", "must be strictly increasing")
+            else:
+                aero = AeroTable(machs, cols)
+
+    bullet = None
+    if None not in (mass, diameter, length, model) and (model == "CUSTOM" and drag_table or bc):
+        bullet = Bullet(name=str(b.get("name", "bullet")), mass=mass, diameter=diameter, length=length,
+                        drag_model=model, bc=bc, drag_table=drag_table, geometry=geometry, inertia=inertia,
+                        aero=aero, max_spin=max_spin)
+
+    rf = _require(r, data, "rifle")
+    mv = r.quantity(rf, "muzzle_velocity", "rifle.", "velocity", positive=True, allow_zero=False)
+    twist_v = None
+    if "twist" in rf:
+        twist_v = r.quantity({"twist": _twist_text(rf["twist"])}, "twist", "rifle.", "length", positive=True,
+                             allow_zero=False)
+    td = rf.get("twist_direction")
+    sign = None
+    if td is not None:
+        if isinstance(td, str) and td.lower() in ("right", "rh", "r"):
+            sign = 1
+        elif isinstance(td, str) and td.lower() in ("left", "lh", "l"):
+            sign = -1
+        else:
+            r.problem("rifle.twist_direction", f'expected "right" or "left", got {td!r}')
+    sight = r.quantity(rf, "sight_height", "rifle.", "length", positive=True)
+    zero = r.quantity(rf, "zero_range", "rifle.", "length", positive=True, allow_zero=False)
+    click = r.quantity(rf, "click", "rifle.", "angle", positive=True, allow_zero=False)
+    scope_unit = rf.get("scope_unit")
+    if scope_unit is None:
+        scope_unit = "mil" if isinstance(rf.get("click"), str) and "mil" in rf["click"].lower() \
+            or isinstance(rf.get("click"), str) and "mrad" in rf["click"].lower() else "moa"
+        defaults.append("rifle.scope_unit")
+    elif not isinstance(scope_unit, str) or scope_unit.lower() not in ("moa", "mil"):
+        r.problem("rifle.scope_unit", f'expected "moa" or "mil", got {scope_unit!r}')
+        scope_unit = "moa"
+    rifle = None
+    if None not in (mv, twist_v, sign, sight, zero):
+        rifle = Rifle(name=str(rf.get("name", "rifle")), muzzle_velocity=mv, twist=twist_v, twist_sign=sign,
+                      sight_height=sight, zero_range=zero, click=click, scope_unit=scope_unit.lower())
+
+    at = data.get("atmosphere", {})
+    if "atmosphere" not in data:
+        defaults.append("atmosphere")
+    air = _air(r, at if isinstance(at, dict) else {}, defaults)
+
+    w = data.get("wind", {})
+    w = w if isinstance(w, dict) else {}
+    speed = r.quantity(w, "speed", "wind.", "velocity", positive=True, default=0.0)
+    direction = 0.0
+    if "from" in w:
+        try:
+            direction = U.parse_direction(w["from"])
+        except U.UnitError as exc:
+            r.problem("wind.from", str(exc))
+    elif speed:
+        r.problem("wind.from", 'missing: a wind speed needs a direction, e.g. from = "9 oclock"')
+    wind = Wind(speed=speed or 0.0, direction=direction)
+
+    t = data.get("table", {})
+    t = t if isinstance(t, dict) else {}
+    units = t.get("units", "imperial")
+    if units not in U.SYSTEMS:
+        r.problem("table.units", f'expected "imperial" or "metric", got {units!r}')
+        units = "imperial"
+    table = _table(r, t, units, defaults)
+
+    if r.problems:
+        raise ProfileError(r.problems)
+    assert bullet is not None and rifle is not None and air is not None and table is not None
+    return Profile(name=str(data.get("name", Path(source).stem)), source=source, bullet=bullet, rifle=rifle,
+                   air=air, wind=wind, table=table, raw=data, defaults=tuple(defaults))
+
+
+def _air(r: _Reader, at: dict, defaults: list[str]) -> Air | None:
+    std = at.get("standard")
+    if std is not None and (not isinstance(std, str) or std.lower() != "icao"):
+        r.problem("atmosphere.standard", f'expected "icao", got {std!r}')
+    altitude = r.quantity(at, "altitude", "atmosphere.", "length", default=0.0)
+    try:
+        base = icao(altitude or 0.0)
+    except ValueError as exc:
+        r.problem("atmosphere.altitude", str(exc))
+        return None
+    temperature = r.quantity(at, "temperature", "atmosphere.", "temperature", default=base.temperature)
+    if temperature is not None and temperature <= 0:
+        r.problem("atmosphere.temperature", "must be above absolute zero")
+    pressure = r.quantity(at, "pressure", "atmosphere.", "pressure", positive=True, allow_zero=False,
+                          default=base.pressure)
+    for k in ("temperature", "pressure"):
+        if k not in at:
+            defaults.append(f"atmosphere.{k}")
+    humidity = 0.0
+    if "humidity" in at:
+        h = at["humidity"]
+        if isinstance(h, str):
+            h = h.strip().rstrip("%").strip()
+            try:
+                h = float(h)
+            except ValueError:
+                h = None
+        if isinstance(h, bool) or not isinstance(h, (int, float)) or not 0 <= h <= 100:
+            r.problem("atmosphere.humidity", f"expected a relative humidity in percent, 0 to 100, got {at['humidity']!r}")
+        else:
+            humidity = h / 100.0
+    if temperature is None or pressure is None or temperature <= 0:
+        return None
+    return Air(temperature=temperature, pressure=pressure, humidity=humidity, altitude=altitude or 0.0)
+
+
+def _table(r: _Reader, t: dict, units: str, defaults: list[str]) -> TableSpec | None:
+    unit = "yd" if units == "imperial" else "m"
+    look = r.quantity(t, "look_angle", "table.", "angle", default=0.0)
+    if look is not None and abs(look) >= math.radians(60):
+        r.problem("table.look_angle", "must be within +/-60 deg")
+    if "ranges" in t:
+        raw = t["ranges"]
+        out = []
+        if not isinstance(raw, list) or not raw:
+            r.problem("table.ranges", 'expected a list such as ["100 yd", "300 yd"]')
+            return None
+        for k, v in enumerate(raw):
+            try:
+                val = U.parse(v, "length")
+            except U.UnitError as exc:
+                r.problem(f"table.ranges[{k}]", str(exc))
+                continue
+            if val < 0:
+                r.problem(f"table.ranges[{k}]", "must not be negative")
+            out.append(val)
+        return TableSpec(tuple(sorted(set(out))), units, look or 0.0, True)
+    d_start, d_stop, d_step = (U.parse(f"{v} {unit}", "length") for v in (100, 1000, 100))
+    start = r.quantity(t, "start", "table.", "length", positive=True, default=d_start)
+    stop = r.quantity(t, "stop", "table.", "length", positive=True, allow_zero=False, default=d_stop)
+    step = r.quantity(t, "step", "table.", "length", positive=True, allow_zero=False, default=d_step)
+    for k in ("start", "stop", "step"):
+        if k not in t:
+            defaults.append(f"table.{k}")
+    if None in (start, stop, step):
+        return None
+    if stop < start:
+        r.problem("table.stop", "must not be below table.start")
+        return None
+    return TableSpec(range_list(start, stop, step), units, look or 0.0, bool(t))
+
+
+def range_list(start: float, stop: float, step: float) -> tuple[float, ...]:
+    n = int(math.floor((stop - start) / step + 1e-9))
+    if n > 10000:
+        raise ProfileError([f"range list would have {n + 1} rows; use a larger step"])
+    return tuple(start + k * step for k in range(n + 1))
+
+
+# --- loading ----------------------------------------------------------------------------------
+
+def user_dir() -> Path:
+    base = os.environ.get("XDG_CONFIG_HOME") or os.path.join(os.path.expanduser("~"), ".config")
+    return Path(base) / "coning" / "profiles"
+
+
+def bundled_names() -> list[str]:
+    root = resources.files("coning").joinpath("profiles")
+    return sorted(p.name[:-5] for p in root.iterdir() if p.name.endswith(".toml"))
+
+
+def user_names() -> list[str]:
+    d = user_dir()
+    return sorted(p.stem for p in d.glob("*.toml")) if d.is_dir() else []
+
+
+def read_text(ref: str | None) -> tuple[str, str]:
+    """Resolve a profile reference to (source label, TOML text).
+
+    None -> the embedded default; a path (has a separator or ends in .toml) -> that
+    file; otherwise a name, looked up in the user directory, then the bundled set.
+    """
+    if ref is None:
+        ref = DEFAULT_PROFILE
+    looks_like_path = ref.endswith(".toml") or os.sep in ref or "/" in ref
+    if looks_like_path:
+        p = Path(ref)
+        try:
+            return str(p), p.read_text(encoding="utf-8")
+        except FileNotFoundError:
+            raise ProfileError([f"{ref}: no such file"]) from None
+        except (OSError, UnicodeDecodeError) as exc:
+            raise ProfileError([f"{ref}: cannot read: {exc.__class__.__name__}: {exc}"]) from None
+    user = user_dir() / f"{ref}.toml"
+    if user.is_file():
+        try:
+            return str(user), user.read_text(encoding="utf-8")
+        except (OSError, UnicodeDecodeError) as exc:
+            raise ProfileError([f"{user}: cannot read: {exc}"]) from None
+    res = resources.files("coning").joinpath("profiles").joinpath(f"{ref}.toml")
+    if res.is_file():
+        return f"bundled:{ref}", res.read_text(encoding="utf-8")
+    names = bundled_names()
+    close = difflib.get_close_matches(ref, names + user_names(), n=1)
+    hint = f" Did you mean {close[0]!r}?" if close else ""
+    raise ProfileError([f"{ref}: no such profile.{hint} Bundled profiles: {', '.join(names)}"
+                        + (f"; user profiles ({user_dir()}): {', '.join(user_names())}" if user_names() else "")])
+
+
+def decode(source: str, text: str) -> dict:
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise ProfileError([f"{source}: invalid TOML: {exc}"]) from None
+
+
+def load(ref: str | None = None, overrides: dict[str, tuple[str, Any]] | None = None) -> Profile:
+    """Load, apply command-line overrides (dotted key -> (flag, value)) and validate."""
+    source, text = read_text(ref)
+    data = decode(source, text)
+    origins = {}
+    for dotted, (flag, value) in (overrides or {}).items():
+        set_key(data, dotted, value)
+        origins[dotted] = flag
+    return parse_profile(data, source, origins)
+
+
+def set_key(data: dict, dotted: str, value: Any) -> None:
+    parts = dotted.split(".")
+    cur = data
+    for p in parts[:-1]:
+        nxt = cur.get(p)
+        if not isinstance(nxt, dict):
+            nxt = {}
+            cur[p] = nxt
+        cur = nxt
+    cur[parts[-1]] = value

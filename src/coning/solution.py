@@ -1,0 +1,315 @@
+"""The library API: a validated profile in, physics results (SI) out.
+
+Composes the pure physics modules; the CLI, tables, cards and plots all call these
+functions, so each result has exactly one way of being computed.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+
+from . import aero as _aero
+from . import drag as _drag
+from . import drift as _drift
+from . import jump as _jump
+from . import stability as _stab
+from . import trajectory as _traj
+from .atmosphere import density, speed_of_sound
+from .profile import Profile
+
+SPIN_DRIFT_METHODS = ("scf", "coning", "litz")
+JUMP_METHODS = ("coning", "firing-point", "mccoy", "mccoy-adjusted", "litz")
+DENSE_STEP = 4.572  # m (5 yd): the step for trajectories that are integrated again (spin drift, spin decay)
+
+
+@dataclass(frozen=True)
+class Muzzle:
+    velocity: float
+    mach: float
+    spin: float  # rev/s
+    rho: float
+    speed_of_sound: float
+    temperature: float
+    pressure: float
+
+
+def shot(profile: Profile, *, wind: bool = True, step: float | None = None) -> _traj.Shot:
+    """The point-mass shot of a profile (the profile's wind unless ``wind=False``)."""
+    b, r = profile.bullet, profile.rifle
+    if b.drag_model == "CUSTOM":
+        machs, cds = b.drag_table
+        form = 1.0
+    else:
+        machs, cds = _drag.standard_table(b.drag_model)
+        form = _drag.form_factor(b.mass, b.diameter, b.bc)
+    return _traj.Shot(
+        muzzle_velocity=r.muzzle_velocity, mass=b.mass, diameter=b.diameter, drag_mach=machs, drag_cd=cds,
+        form_factor=form, sight_height=r.sight_height, zero_range=r.zero_range, air=profile.air,
+        wind_speed=profile.wind.speed if wind else 0.0, wind_from=profile.wind.direction,
+        look_angle=profile.table.look_angle, step=step or _traj.DEFAULT_STEP)
+
+
+def muzzle(profile: Profile) -> Muzzle:
+    rho, a = density(profile.air), speed_of_sound(profile.air)
+    v = profile.rifle.muzzle_velocity
+    return Muzzle(velocity=v, mach=v / a, spin=_stab.spin_rate(v, profile.rifle.twist), rho=rho,
+                  speed_of_sound=a, temperature=profile.air.temperature, pressure=profile.air.pressure)
+
+
+def model(profile: Profile) -> _aero.AeroModel:
+    m = muzzle(profile)
+    return _aero.build(profile.bullet, profile.rifle.twist, m.velocity, m.rho, m.temperature, m.pressure,
+                       m.speed_of_sound)
+
+
+def stability(profile: Profile, *, sg: float | None = None, at_range: float | None = None,
+              coning_angle: float = math.radians(0.1)) -> tuple[_stab.Stability, _traj.Row | None]:
+    """Stability at the muzzle, or at ``at_range`` along the no-wind trajectory (with spin decay)."""
+    m = muzzle(profile)
+    mdl = model(profile)
+    if at_range is None or at_range == 0:
+        return _stab.analyse(mdl, velocity=m.velocity, mach=m.mach, spin=m.spin, rho=m.rho,
+                             temperature=m.temperature, pressure=m.pressure, sg_override=sg,
+                             coning_angle=coning_angle), None
+    sh = shot(profile, wind=False, step=DENSE_STEP)
+    traj = _traj.solve(sh, [at_range], dense=True, events=False)
+    samples = [r for r in traj.dense if r.range <= at_range + 1e-9]
+    airs = [_traj.air_along(sh, r) for r in samples]
+    speeds = [r.mach * a for r, (_, a) in zip(samples, airs)]
+    spins = _stab.spin_history([r.time for r in samples], speeds, [r.mach for r in samples],
+                               [rho for rho, _ in airs], mdl, m.spin)
+    row = traj.rows[-1]
+    rho, a = airs[-1]
+    temp = profile.air.temperature * (a / m.speed_of_sound) ** 2
+    scale = None
+    if sg is not None:
+        muzzle_sg = _stab.analyse(mdl, velocity=m.velocity, mach=m.mach, spin=m.spin, rho=m.rho,
+                                  temperature=m.temperature, pressure=m.pressure).sg
+        scale = sg / muzzle_sg
+    st = _stab.analyse(mdl, velocity=speeds[-1], mach=row.mach, spin=spins[-1], rho=rho, temperature=temp,
+                       pressure=m.pressure * (rho / m.rho) * (temp / m.temperature), coning_angle=coning_angle)
+    if scale is not None:
+        st = _stab.analyse(mdl, velocity=speeds[-1], mach=row.mach, spin=spins[-1], rho=rho, temperature=temp,
+                           pressure=m.pressure * (rho / m.rho) * (temp / m.temperature),
+                           sg_override=st.sg * scale, coning_angle=coning_angle)
+    return st, row
+
+
+# --- crosswind jump -------------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class JumpResult:
+    wind_speed: float
+    wind_from: float
+    crosswind: float  # toward the right, m/s
+    stability: _stab.Stability
+    coning: _jump.ConingJump
+    firing_point: _jump.FiringPointJump | None
+    firing_point_note: str
+    mccoy: float
+    mccoy_adjusted: float
+    litz: float
+    twist_sign: int
+
+    def angle(self, method: str) -> float:
+        return {"coning": self.coning.vertical,
+                "firing-point": self.firing_point.vertical if self.firing_point else math.nan,
+                "mccoy": self.mccoy, "mccoy-adjusted": self.mccoy_adjusted, "litz": self.litz}[method]
+
+
+def jump(profile: Profile, wind_speed: float, wind_from: float, *, sg: float | None = None,
+         stab: _stab.Stability | None = None) -> JumpResult:
+    """Every crosswind-jump method of THEORY.md §4 for one wind, at muzzle conditions."""
+    st = stab or stability(profile, sg=sg)[0]
+    b, r = profile.bullet, profile.rifle
+    m = muzzle(profile)
+    c = st.coefficients
+    cw = _jump.crosswind_component(wind_speed, wind_from)
+    cj = _jump.coning_jump(cw, m.velocity, b.mass, st.ratio, st.tn, st.qs, c.cl_alpha, c.cd0, r.twist_sign)
+    kx2 = c.ix / (b.mass * b.diameter**2)
+    twist_cal = r.twist / b.diameter
+    mc = _jump.mccoy_jump(cw, m.velocity, kx2, c.cl_alpha, c.cm_alpha, twist_cal, r.twist_sign)
+    mca = _jump.mccoy_jump(cw, m.velocity, kx2, c.cl_alpha + c.cd0, c.cm_alpha, twist_cal, r.twist_sign)
+    lz = _jump.litz_jump(cw, st.sg, b.length_cal, r.twist_sign)
+    fp, note = None, ""
+    g = b.geometry
+    if g is None:
+        note = "needs [bullet.geometry] (the firing-point variant uses the geometry estimates)"
+    else:
+        ratio = _aero.inertia_ratio_estimate(g, b.mass, b.diameter, b.length_cal)
+        f1f2 = m.spin / ratio
+        f2 = f1f2 / (st.ratio + 1.0)
+        tn = 1.0 / (f1f2 - 2.0 * f2)
+        cla = _aero.lift_slope_estimate(g, m.mach)
+        cda2 = _aero.yaw_drag_estimate(g, b.length_cal, m.mach, cla)
+        fp = _jump.firing_point_jump(cw, m.velocity, b.mass, st.ratio, tn, st.qs, cla,
+                                     _aero.drag_cd0(b, m.mach), cda2, r.twist_sign)
+        note = "geometry CLα and Iy/Ix, CD0 from the drag model, yaw drag at the first maximum yaw"
+    return JumpResult(wind_speed=wind_speed, wind_from=wind_from, crosswind=cw, stability=st, coning=cj,
+                      firing_point=fp, firing_point_note=note, mccoy=mc, mccoy_adjusted=mca, litz=lz,
+                      twist_sign=r.twist_sign)
+
+
+# --- spin drift -----------------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class DriftRow:
+    range: float
+    time: float
+    drop_bore: float
+    velocity: float
+    scf: float | None  # firing-point SD (signed, right positive)
+    coning: float | None  # coning-integration SD (signed)
+    litz: float
+    scf_local: float | None  # coning SD / |drop from bore|
+    yaw_of_repose: float | None  # adjusted classic at this point, rad
+    yaw_of_repose_classic: float | None
+    f2: float | None
+    spin: float | None
+
+
+@dataclass(frozen=True)
+class DriftResult:
+    firing_point: _drift.FiringPointScF | None
+    firing_point_note: str
+    coning_note: str
+    sg: float
+    twist_sign: int
+    rows: tuple[DriftRow, ...]
+    sources: dict[str, str]
+
+    def value(self, row: DriftRow, method: str) -> float | None:
+        return {"scf": row.scf, "coning": row.coning, "litz": row.litz}[method]
+
+
+def _equivalent_bc_g7(profile: Profile, mach: float) -> tuple[float, str]:
+    b = profile.bullet
+    if b.drag_model == "G7":
+        return b.bc, "profile G7 BC"
+    g7 = _drag.cd_at(*_drag.standard_table("G7"), mach)
+    bc = (b.mass / b.diameter**2) / (_aero.drag_cd0(b, mach) / g7)
+    return bc, f"G7 BC equivalent to the {b.drag_model} drag at the muzzle Mach"
+
+
+def drift(profile: Profile, ranges, *, sg: float | None = None, stab: _stab.Stability | None = None,
+          elevation: float | None = None) -> DriftResult:
+    """Spin drift at each range by every method of THEORY.md §5 (no wind; drift is right for RH twist)."""
+    st = stab or stability(profile, sg=sg)[0]
+    b, r = profile.bullet, profile.rifle
+    m = muzzle(profile)
+    mdl = model(profile)
+    sign = r.twist_sign
+    sh = shot(profile, wind=False, step=DENSE_STEP)
+    if elevation is None:
+        elevation = _traj.zero_elevation(replace(sh, step=_traj.DEFAULT_STEP))
+    stops = sorted({float(x) for x in ranges})
+    traj = _traj.solve(sh, stops, elevation, dense=True)
+    sources = {"sg": st.sg_source}
+
+    fp, fp_note = None, ""
+    transonic = traj.event("transonic") or _traj.time_to_mach(sh, _traj.TRANSONIC_MACH, elevation)
+    g = b.geometry
+    if transonic is None or m.mach <= _traj.TRANSONIC_MACH:
+        fp_note = "the bullet starts below Mach 1.2: the firing-point procedure does not apply"
+    else:
+        if g is not None:
+            ratio = _aero.inertia_ratio_estimate(g, b.mass, b.diameter, b.length_cal)
+            cla = _aero.lift_slope_estimate(g, m.mach)
+            sources["firing_point"] = "geometry Iy/Ix and CLα (the procedure's own estimates)"
+        else:
+            c0 = st.coefficients
+            ratio, cla = c0.iy_over_ix, c0.cl_alpha
+            sources["firing_point"] = f"Iy/Ix {c0.sources['iy']}; CLα {c0.sources['cl_alpha']}"
+        bc7, bc_src = _equivalent_bc_g7(profile, m.mach)
+        sources["bc_g7"] = bc_src
+        fp = _drift.firing_point_scf(v0=m.velocity, v_t=transonic.velocity, t_ss=transonic.time,
+                                     diameter=b.diameter, twist=r.twist, iy_over_ix=ratio, sg=st.sg, rho=m.rho,
+                                     mass=b.mass, cl_alpha_muzzle=cla, bc_g7=bc7)
+        fp_note = f"t_ss {transonic.time:.4f} s to Mach 1.2 at {transonic.range:.1f} m"
+
+    dense = list(traj.dense)
+    airs = [_traj.air_along(sh, row) for row in dense]
+    speeds = [row.mach * a for row, (_, a) in zip(dense, airs)]
+    scale = st.sg / _aero.linear_sg(st.coefficients.ix, st.coefficients.iy, m.spin, m.rho,
+                                    math.pi * b.diameter**2 / 4, b.diameter, m.velocity,
+                                    mdl.at(m.mach).cm_alpha) if sg is not None else 1.0
+    samples, coning_note = None, "Eqs 66-69 with the adjusted-classic yaw of repose"
+    try:
+        samples = _drift.coning_integration([row.time for row in dense], speeds, [row.mach for row in dense],
+                                            [rho for rho, _ in airs], mdl, m.spin, sg_scale=scale)
+    except ValueError as exc:
+        coning_note = f"not available: {exc}"
+    by_range = {row.range: k for k, row in enumerate(dense)}
+    out = []
+    for row in traj.rows:
+        k = by_range.get(row.range)
+        s = samples[k] if samples is not None and k is not None else None
+        scf_sd = sign * fp.scf * abs(row.drop_bore) if fp else None
+        con_sd = sign * s.drift if s else None
+        out.append(DriftRow(
+            range=row.range, time=row.time, drop_bore=row.drop_bore, velocity=row.velocity, scf=scf_sd,
+            coning=con_sd, litz=sign * _drift.litz_drift(st.sg, row.time),
+            scf_local=(s.drift / abs(row.drop_bore)) if s and abs(row.drop_bore) > 1e-6 else None,
+            yaw_of_repose=s.yaw_of_repose if s else None,
+            yaw_of_repose_classic=s.yaw_of_repose_classic if s else None,
+            f2=s.f2 if s else None, spin=s.spin if s else None))
+    return DriftResult(firing_point=fp, firing_point_note=fp_note, coning_note=coning_note, sg=st.sg,
+                       twist_sign=sign, rows=tuple(out), sources=sources)
+
+
+# --- twist ------------------------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class TwistResult:
+    e: float
+    kx_inv2: float
+    kx_source: str
+    cs_alpha: float
+    hyper_stable_cal: float
+    hyper_stable: float  # m/turn
+    helix_deg: float
+    greenhill: float
+    miller: tuple[tuple[float, float], ...]  # (Sg, twist m/turn)
+    current: float
+    muzzle_velocity: float
+    max_spin: float | None
+    coefficients: _aero.Coefficients
+
+    def spin(self, twist: float) -> float:
+        return self.muzzle_velocity / twist
+
+    def warnings(self) -> list[str]:
+        if self.max_spin is None:
+            return []
+        out = []
+        for name, tw in [("hyper-stable", self.hyper_stable), ("Greenhill", self.greenhill),
+                         ("current", self.current)] + [(f"Miller Sg {s:g}", t) for s, t in self.miller]:
+            if self.spin(tw) > self.max_spin:
+                out.append(f"{name} twist spins the bullet at {self.spin(tw) * 60:,.0f} rpm, above the "
+                           f"bullet's limit of {self.max_spin * 60:,.0f} rpm (bullet.max_spin)")
+        return out
+
+
+def twist(profile: Profile, *, e: float = 0.002567, target_sgs=(1.5, 2.0, 2.5)) -> TwistResult:
+    """Paper Eqs 93 and 95 with muzzle-Mach coefficients; Miller's and Greenhill's rules beside them."""
+    from . import twist as _tw
+
+    b, r = profile.bullet, profile.rifle
+    m = muzzle(profile)
+    c = model(profile).at(m.mach)
+    if c.cd_alpha2 is None:
+        raise _aero.AeroInputError(
+            "the yaw-drag coefficient CDα² is unknown: give [bullet.aero] cd_alpha2 or [bullet.geometry]")
+    if profile.bullet.inertia is not None:
+        kx_inv2, kx_src = b.mass * b.diameter**2 / c.ix, "from [bullet.inertia] ix"
+    else:
+        kx_inv2, kx_src = _aero.KX_INV2_DEFAULT, "9.00 (no measured inertia; THEORY.md §6)"
+    cs = _tw.coefficient_of_stability(c.cl_alpha, c.cd0, c.cm_alpha, c.cd_alpha2)
+    n = _tw.hyper_stable_twist_cal(cs, kx_inv2, e)
+    miller = tuple((sg, _tw.miller_twist(sg, b.mass, b.diameter, b.length, m.velocity, m.temperature,
+                                         m.pressure)) for sg in target_sgs)
+    return TwistResult(e=e, kx_inv2=kx_inv2, kx_source=kx_src, cs_alpha=cs, hyper_stable_cal=n,
+                       hyper_stable=n * b.diameter, helix_deg=_tw.helix_angle_deg(n),
+                       greenhill=_tw.greenhill_twist(b.diameter, b.length), miller=miller, current=r.twist,
+                       muzzle_velocity=m.velocity, max_spin=b.max_spin, coefficients=c)

@@ -1,0 +1,206 @@
+"""Quantities <-> SI floats.
+
+This is the only module that knows about units. Everything else works in SI
+(kg, m, s, K, Pa, rad). Parsing turns a string such as ``"168 gr"`` into SI once;
+rendering turns SI into the user's unit once.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from dataclasses import dataclass
+
+# Exact definitions.
+LB = 0.45359237  # kg
+GRAIN = LB / 7000.0  # kg
+INCH = 0.0254  # m
+FOOT = 12 * INCH
+YARD = 3 * FOOT
+MILE = 1760 * YARD
+G0 = 9.80665  # m/s^2, standard gravity
+LBF = LB * G0  # N
+INHG = 3386.389  # Pa per inch of mercury (0 degC)
+MOA = math.pi / 10800.0  # rad, true minute of angle
+MIL = 1e-3  # rad (NATO uses 2pi/6400; we dial in milliradians)
+
+
+class UnitError(ValueError):
+    """A quantity string that cannot be read; the message says what was expected."""
+
+
+@dataclass(frozen=True)
+class Dimension:
+    name: str
+    example: str
+    units: dict[str, tuple[float, float]]  # unit -> (factor, offset): si = value*factor + offset
+
+    def names(self) -> str:
+        return ", ".join(dict.fromkeys(_CANONICAL.get(self.name, list(self.units))))
+
+
+def _lin(**units: float) -> dict[str, tuple[float, float]]:
+    return {k: (v, 0.0) for k, v in units.items()}
+
+
+_MASS = {"gr": GRAIN, "grain": GRAIN, "grains": GRAIN, "g": 1e-3, "kg": 1.0, "lb": LB, "lbs": LB,
+         "oz": LB / 16}
+_LENGTH = {"in": INCH, "inch": INCH, "inches": INCH, '"': INCH, "ft": FOOT, "yd": YARD, "yds": YARD,
+           "m": 1.0, "cm": 1e-2, "mm": 1e-3, "km": 1e3, "mi": MILE}
+_VELOCITY = {"ft/s": FOOT, "fps": FOOT, "m/s": 1.0, "mps": 1.0, "mph": MILE / 3600, "km/h": 1 / 3.6,
+             "kph": 1 / 3.6, "kn": 1852 / 3600, "kt": 1852 / 3600, "knots": 1852 / 3600}
+_PRESSURE = {"inhg": INHG, "hpa": 100.0, "mbar": 100.0, "pa": 1.0, "kpa": 1000.0, "mmhg": INHG / 25.4,
+             "psi": LBF / INCH**2, "atm": 101325.0}
+_ANGLE = {"deg": math.pi / 180, "degree": math.pi / 180, "degrees": math.pi / 180, "°": math.pi / 180,
+          "rad": 1.0, "mrad": 1e-3, "mil": MIL, "mils": MIL, "moa": MOA}
+_TIME = {"s": 1.0, "sec": 1.0, "ms": 1e-3, "us": 1e-6}
+_DENSITY = {"gr/in^3": GRAIN / INCH**3, "gr/in3": GRAIN / INCH**3, "g/cm^3": 1000.0, "g/cm3": 1000.0,
+            "kg/m^3": 1.0, "kg/m3": 1.0, "lb/ft^3": LB / FOOT**3}
+_INERTIA = {"lb*in^2": LB * INCH**2, "lb.in^2": LB * INCH**2, "lb*in2": LB * INCH**2,
+            "gr*in^2": GRAIN * INCH**2, "g*cm^2": 1e-3 * 1e-4, "kg*m^2": 1.0, "kg*m2": 1.0}
+_SPIN = {"rpm": 1 / 60, "rev/s": 1.0, "rps": 1.0, "hz": 1.0}
+
+DIMENSIONS: dict[str, Dimension] = {
+    "mass": Dimension("mass", "168 gr", _lin(**_MASS)),
+    "length": Dimension("length", "0.308 in", _lin(**_LENGTH)),
+    "velocity": Dimension("velocity", "2800 ft/s", _lin(**_VELOCITY)),
+    "temperature": Dimension("temperature", "59 degF", {
+        "degf": (5 / 9, 273.15 - 32 * 5 / 9), "°f": (5 / 9, 273.15 - 32 * 5 / 9), "f": (5 / 9, 273.15 - 32 * 5 / 9),
+        "degc": (1.0, 273.15), "°c": (1.0, 273.15), "c": (1.0, 273.15),
+        "k": (1.0, 0.0), "degr": (5 / 9, 0.0), "r": (5 / 9, 0.0)}),
+    "pressure": Dimension("pressure", "29.92 inHg", _lin(**_PRESSURE)),
+    "angle": Dimension("angle", "90 deg", _lin(**_ANGLE)),
+    "time": Dimension("time", "0.2 s", _lin(**_TIME)),
+    "density": Dimension("density", "2750 gr/in^3", _lin(**_DENSITY)),
+    "inertia": Dimension("inertia", "0.000247 lb*in^2", _lin(**_INERTIA)),
+    "spin": Dimension("spin", "250000 rpm", _lin(**_SPIN)),
+}
+
+_CANONICAL = {
+    "mass": ["gr", "g", "kg", "lb", "oz"],
+    "length": ["in", "ft", "yd", "mm", "cm", "m"],
+    "velocity": ["ft/s", "m/s", "mph", "km/h", "kn"],
+    "temperature": ["degF", "degC", "K"],
+    "pressure": ["inHg", "hPa", "mbar", "mmHg", "psi"],
+    "angle": ["deg", "rad", "mrad", "mil", "MOA"],
+    "time": ["s", "ms"],
+    "density": ["gr/in^3", "g/cm^3", "kg/m^3"],
+    "inertia": ["lb*in^2", "g*cm^2", "kg*m^2"],
+    "spin": ["rpm", "rev/s"],
+}
+
+_NUMBER = r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?"
+_QUANTITY = re.compile(rf"^\s*({_NUMBER})\s*(.*?)\s*$")
+
+
+def _normalise(unit: str) -> str:
+    u = unit.strip().lower().replace("²", "^2").replace("³", "^3").replace("·", "*").replace(" ", "")
+    return u.replace("°", "°") if u else u
+
+
+def expected(dimension: str) -> str:
+    d = DIMENSIONS[dimension]
+    return f'a {d.name} such as "{d.example}" (units: {d.names()})'
+
+
+def parse(text: str | float | int, dimension: str, default_unit: str | None = None) -> float:
+    """Read ``"<number> <unit>"`` of the given dimension and return it in SI.
+
+    A bare number (or a string holding only a number) is taken in ``default_unit``;
+    without a default unit it is an error, since a silent unit guess is how
+    ballistic tables go wrong.
+    """
+    d = DIMENSIONS[dimension]
+    if isinstance(text, bool):
+        raise UnitError(f"expected {expected(dimension)}, got {text!r}")
+    if isinstance(text, (int, float)):
+        value, unit = float(text), ""
+    elif isinstance(text, str):
+        m = _QUANTITY.match(text)
+        if not m:
+            raise UnitError(f"expected {expected(dimension)}, got {text!r}")
+        value, unit = float(m.group(1)), m.group(2)
+    else:
+        raise UnitError(f"expected {expected(dimension)}, got {text!r}")
+    if not unit:
+        if default_unit is None:
+            raise UnitError(f"missing unit: expected {expected(dimension)}, got {text!r}")
+        unit = default_unit
+    key = _normalise(unit)
+    if key not in d.units:
+        raise UnitError(f"unknown {d.name} unit {unit!r}: expected {expected(dimension)}")
+    if not math.isfinite(value):
+        raise UnitError(f"expected a finite number, got {text!r}")
+    factor, offset = d.units[key]
+    return value * factor + offset
+
+
+def to(value_si: float, unit: str, dimension: str) -> float:
+    """Express an SI value in ``unit``."""
+    factor, offset = DIMENSIONS[dimension].units[_normalise(unit)]
+    return (value_si - offset) / factor
+
+
+def format_quantity(value_si: float, unit: str, dimension: str, digits: int = 4) -> str:
+    v = to(value_si, unit, dimension)
+    return f"{v:.{digits}g} {unit}"
+
+
+@dataclass(frozen=True)
+class UnitSystem:
+    """The user's units: one per kind of quantity, for parsing bare numbers and for rendering."""
+
+    name: str
+    velocity: str
+    mass: str
+    small_length: str  # bullet dimensions, twist, sight height
+    drop: str  # drop and windage
+    range: str
+    temperature: str
+    pressure: str
+    altitude: str
+    wind: str
+    energy_name: str
+    energy_factor: float  # joules per energy unit
+
+    def suffix(self, kind: str) -> str:
+        return {"range": _SUFFIX[self.range], "drop": _SUFFIX[self.drop], "velocity": _SUFFIX[self.velocity],
+                "energy": self.energy_name, "wind": _SUFFIX[self.wind]}[kind]
+
+
+_SUFFIX = {"yd": "yd", "m": "m", "in": "in", "cm": "cm", "ft/s": "fps", "m/s": "mps", "mph": "mph"}
+
+IMPERIAL = UnitSystem("imperial", "ft/s", "gr", "in", "in", "yd", "degF", "inHg", "ft", "mph", "ftlb",
+                      FOOT * LBF)
+METRIC = UnitSystem("metric", "m/s", "g", "mm", "cm", "m", "degC", "hPa", "m", "m/s", "j", 1.0)
+SYSTEMS = {"imperial": IMPERIAL, "metric": METRIC}
+
+
+_CLOCK = re.compile(r"^\s*(\d+(?:\.\d+)?)\s*(?:o'?\s*clock|oclock|h)\s*$", re.IGNORECASE)
+
+
+def parse_direction(text: str | float | int) -> float:
+    """Wind direction: where the wind comes *from*, as radians clockwise from a head wind.
+
+    Accepts a clock (``"9 oclock"``, ``"3 o'clock"``, ``"9h"``) or degrees
+    (a bare number, or ``"90 deg"``: 90 = from the right, 270 = from the left).
+    """
+    if isinstance(text, bool):
+        raise UnitError(f'expected a clock such as "9 oclock" or degrees such as 270, got {text!r}')
+    if isinstance(text, str):
+        m = _CLOCK.match(text)
+        if m:
+            hours = float(m.group(1))
+            if not 0 <= hours <= 12:
+                raise UnitError(f"clock direction must be from 0 to 12 o'clock, got {text!r}")
+            return math.radians((hours % 12) * 30.0)
+    try:
+        return parse(text, "angle", default_unit="deg")
+    except UnitError:
+        raise UnitError(f'expected a clock such as "9 oclock" or degrees such as 270, got {text!r}') from None
+
+
+def clock_of(direction_rad: float) -> float:
+    """Direction (radians clockwise from head wind) as a clock reading 0 < h <= 12."""
+    h = (math.degrees(direction_rad) / 30.0) % 12
+    return 12.0 if abs(h) < 1e-9 or abs(h - 12) < 1e-9 else h

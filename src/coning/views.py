@@ -1,0 +1,476 @@
+"""SI results -> the user's units, as ``render.Tabular`` tables and JSON documents.
+
+This is the one place results are converted for output; key names carry their
+unit (``drop_in``, ``range_m``) so scripts never guess.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from . import units as U
+from .render import Column, Tabular, clean, json_rows
+
+
+@dataclass(frozen=True)
+class Out:
+    """Output units of one system: (unit for units.to, dimension, key suffix, header label)."""
+
+    system: str
+
+    _KINDS = {
+        "imperial": {"range": ("yd", "length", "yd"), "drop": ("in", "length", "in"),
+                     "velocity": ("ft/s", "velocity", "fps"), "small": ("in", "length", "in"),
+                     "wind": ("mph", "velocity", "mph"), "temperature": ("degF", "temperature", "f"),
+                     "pressure": ("inHg", "pressure", "inhg"), "altitude": ("ft", "length", "ft")},
+        "metric": {"range": ("m", "length", "m"), "drop": ("cm", "length", "cm"),
+                   "velocity": ("m/s", "velocity", "mps"), "small": ("mm", "length", "mm"),
+                   "wind": ("m/s", "velocity", "mps"), "temperature": ("degC", "temperature", "c"),
+                   "pressure": ("hPa", "pressure", "hpa"), "altitude": ("m", "length", "m")},
+    }
+
+    def unit(self, kind: str) -> str:
+        return self._KINDS[self.system][kind][0]
+
+    def key(self, kind: str, name: str) -> str:
+        return f"{name}_{self._KINDS[self.system][kind][2]}"
+
+    def __call__(self, kind: str, value: float | None) -> float | None:
+        if value is None:
+            return None
+        u, dim, _ = self._KINDS[self.system][kind]
+        return U.to(value, u, dim)
+
+    @property
+    def imperial(self) -> bool:
+        return self.system == "imperial"
+
+    def energy(self, joules: float) -> float:
+        return joules / (U.FOOT * U.LBF) if self.imperial else joules
+
+    @property
+    def energy_key(self) -> str:
+        return "energy_ftlb" if self.imperial else "energy_j"
+
+    @property
+    def energy_header(self) -> str:
+        return "energy ft·lbf" if self.imperial else "energy J"
+
+
+def moa(rad: float) -> float:
+    return rad / U.MOA
+
+
+def mil(rad: float) -> float:
+    return rad / U.MIL
+
+
+def clock_text(direction: float) -> str:
+    h = U.clock_of(direction)
+    return f"{h:g} o'clock"
+
+
+def conditions(profile, out: Out) -> dict:
+    air = profile.air
+    return {
+        out.key("temperature", "temperature"): clean(out("temperature", air.temperature), 2),
+        out.key("pressure", "pressure"): clean(out("pressure", air.pressure), 3),
+        "humidity_pct": clean(air.humidity * 100, 1),
+        out.key("altitude", "altitude"): clean(out("altitude", air.altitude), 1),
+        out.key("wind", "wind_speed"): clean(out("wind", profile.wind.speed), 3),
+        "wind_from_clock": clean(U.clock_of(profile.wind.direction), 3),
+        "wind_from_deg": clean(math.degrees(profile.wind.direction) % 360, 2),
+    }
+
+
+def conditions_text(profile, out: Out) -> str:
+    air = profile.air
+    t = out("temperature", air.temperature)
+    p = out("pressure", air.pressure)
+    wind = (f"wind {out('wind', profile.wind.speed):.1f} {out.unit('wind')} from {clock_text(profile.wind.direction)}"
+            if profile.wind.speed else "no wind")
+    return (f"{t:.1f} {out.unit('temperature')}, {p:.2f} {out.unit('pressure')}, {air.humidity * 100:.0f} % RH, "
+            f"altitude {out('altitude', air.altitude):.0f} {out.unit('altitude')}; {wind}")
+
+
+def _correction_doc(c, out: Out) -> dict:
+    doc = {"applied": c.applied, "method": c.method, "detail": c.detail,
+           out.key("drop", "at_last_range"): clean(out("drop", c.at_last_range), 3)}
+    if c.angle is not None:
+        doc["angle_mrad"] = clean(c.angle * 1e3, 5)
+        doc["angle_moa"] = clean(moa(c.angle), 5)
+    return doc
+
+
+def _correction_text(c, out: Out, axis: str) -> str:
+    if not c.applied:
+        return f"{c.name}: not applied ({c.detail})"
+    text = f"{c.name}: {c.detail}; {out('drop', c.at_last_range):+.2f} {out.unit('drop')} {axis} at the last range"
+    if c.angle is not None:
+        text += f" ({c.angle * 1e3:+.4f} mrad)"
+    return text
+
+
+def range_table(rt, out: Out) -> tuple[Tabular, dict]:
+    p = rt.profile
+    click = p.rifle.click
+    cols = [
+        Column(out.key("range", "range"), f"range {out.unit('range')}", 0),
+        Column(out.key("drop", "drop"), f"drop {out.unit('drop')}", 2),
+        Column("elevation_moa", "elev MOA", 2),
+        Column("elevation_mil", "elev mil", 2),
+    ]
+    if click:
+        cols.append(Column("elevation_clicks", "elev clicks", 0))
+    cols += [
+        Column(out.key("drop", "windage"), f"wind {out.unit('drop')}", 2),
+        Column("windage_moa", "wind MOA", 2),
+        Column("windage_mil", "wind mil", 2),
+    ]
+    if click:
+        cols.append(Column("windage_clicks", "wind clicks", 0))
+    cols += [
+        Column(out.key("velocity", "velocity"), f"velocity {out.unit('velocity')}", 1),
+        Column("mach", "Mach", 3),
+        Column(out.energy_key, out.energy_header, 0),
+        Column("time_s", "time s", 4),
+        Column(out.key("drop", "spin_drift"), f"spin drift {out.unit('drop')}", 2),
+        Column(out.key("drop", "jump"), f"jump {out.unit('drop')}", 2),
+    ]
+    rows = []
+    for r in rt.rows:
+        row = {
+            out.key("range", "range"): out("range", r.range),
+            out.key("drop", "drop"): out("drop", r.drop),
+            "elevation_moa": moa(r.elevation), "elevation_mil": mil(r.elevation),
+            out.key("drop", "windage"): out("drop", r.windage),
+            "windage_moa": moa(r.windage_dial), "windage_mil": mil(r.windage_dial),
+            out.key("velocity", "velocity"): out("velocity", r.velocity), "mach": r.mach,
+            out.energy_key: out.energy(r.energy), "time_s": r.time,
+            out.key("drop", "spin_drift"): out("drop", r.spin_drift),
+            out.key("drop", "jump"): out("drop", r.jump),
+        }
+        if click:
+            row["elevation_clicks"] = float(round(r.elevation / click))
+            row["windage_clicks"] = float(round(r.windage_dial / click))
+        rows.append(row)
+    b, rf = p.bullet, p.rifle
+    title = f"{p.name}: {b.name}, {out('velocity', rf.muzzle_velocity):.0f} {out.unit('velocity')}"
+    sub = [f"zero {out('range', rf.zero_range):.0f} {out.unit('range')} "
+           f"(bore {moa(rt.elevation):.4f} MOA above the sight line), sight height "
+           f"{out('drop', rf.sight_height):.2f} {out.unit('drop')}, twist "
+           f"{out('small', rf.twist):.2f} {out.unit('small')} {'RH' if rf.twist_sign > 0 else 'LH'}",
+           conditions_text(p, out)]
+    foot = [_correction_text(rt.jump, out, "vertical"), _correction_text(rt.spin_drift, out, "horizontal")]
+    for e in rt.events:
+        foot.append(f"{e.kind} (Mach {1.2 if e.kind == 'transonic' else 1.0:.1f}) at "
+                    f"{out('range', e.range):.1f} {out.unit('range')}, {e.time:.3f} s")
+    foot += list(rt.notes)
+    foot.append("drop below and windage right of the sight line are positive; dial values are corrections "
+                "(elevation up, windage right positive)")
+    tab = Tabular(title=title, columns=cols, rows=rows, subtitle=sub, footer=foot)
+    doc = {
+        "profile": p.name, "source": p.source, "units": out.system,
+        "zero": {out.key("range", "range"): clean(out("range", rf.zero_range), 3),
+                 "bore_elevation_moa": clean(moa(rt.elevation), 5),
+                 "bore_elevation_mil": clean(mil(rt.elevation), 5)},
+        "conditions": conditions(p, out),
+        "sg": clean(rt.sg, 4) if rt.sg is not None else None,
+        "corrections": {"jump": _correction_doc(rt.jump, out), "spin_drift": _correction_doc(rt.spin_drift, out)},
+        "events": [{"kind": e.kind, out.key("range", "range"): clean(out("range", e.range), 2),
+                    "time_s": clean(e.time, 5), out.key("velocity", "velocity"): clean(out("velocity", e.velocity), 2),
+                    "mach": clean(e.mach, 4)} for e in rt.events],
+        "rows": json_rows(tab),
+        "notes": list(rt.notes),
+    }
+    return tab, doc
+
+
+def _kv(title: str, items: list[tuple[str, object, str, str]], footer=None, subtitle=None) -> Tabular:
+    rows = [{"quantity": q, "value": v, "unit": u, "source": s} for q, v, u, s in items]
+    cols = [Column("quantity", "quantity", None, "left"), Column("value", "value", None),
+            Column("unit", "unit", None, "left"), Column("source", "source", None, "left")]
+    for r in rows:
+        v = r["value"]
+        if isinstance(v, float):
+            r["value"] = _fmt_num(v)
+    return Tabular(title=title, columns=cols, rows=rows, footer=footer or [], subtitle=subtitle or [])
+
+
+def _fmt_num(v: float) -> str:
+    clean(v, None)
+    if v == 0:
+        return "0"
+    a = abs(v)
+    if a >= 1e5 or a < 1e-3:
+        return f"{v:.4e}"
+    digits = max(0, 4 - int(math.floor(math.log10(a))))
+    return f"{v:.{min(digits, 6)}f}"
+
+
+def stability(st, row, profile, out: Out) -> tuple[Tabular, dict]:
+    c = st.coefficients
+    src = st.sources
+    b = profile.bullet
+    where = "muzzle" if row is None else f"{out('range', row.range):.0f} {out.unit('range')}"
+    items = [
+        ("velocity", out("velocity", st.velocity), out.unit("velocity"), ""),
+        ("Mach", st.mach, "", ""),
+        ("spin rate", st.spin, "rev/s", "V/twist" + (" with spin decay" if row is not None else "")),
+        ("spin rate", st.spin * 60, "rpm", ""),
+        ("Sg", st.sg, "", st.sg_source),
+        ("Sg (Miller)", st.sg_miller, "", "Miller 2005, velocity and atmosphere corrected"),
+        ("Sg (linear theory)", st.sg_linear if st.sg_linear is not None else "-", "",
+         "MEB ch. 10" if st.sg_linear is not None else "needs measured CMα ([bullet.aero] cm_alpha)"),
+        ("stability ratio R = f1/f2", st.ratio, "", "2(Sg + sqrt(Sg(Sg-1))) - 1"),
+        ("f1 (fast, nutation)", st.f1, "Hz", "linear theory"),
+        ("f2 (slow, coning)", st.f2, "Hz", "linear theory"),
+        ("f2 by paper Eq 22", st.eq22_f2, "Hz", "neglects Iy ω2; low, for comparison"),
+        ("T2 = 1/f2", st.t2 * 1e3, "ms", ""),
+        ("T_N = 1/(f1 - f2)", st.tn * 1e3, "ms", ""),
+        ("q·S", st.qs / U.LBF if out.imperial else st.qs, "lb" if out.imperial else "N", ""),
+        ("cone apex distance D", out("small", st.apex_distance), out.unit("small"), "paper Eq 13 (linear ω2)"),
+        (f"coning radius at {math.degrees(st.coning_angle):g}°", out("small", st.coning_radius), out.unit("small"),
+         "paper Eq 14, r = D sin α"),
+        ("Iy/Ix", c.iy_over_ix, "", src["iy"]),
+        ("CD0", c.cd0, "", src["cd0"]),
+        ("CLα", c.cl_alpha, "", src["cl_alpha"]),
+        ("CMα", c.cm_alpha, "", src["cm_alpha"]),
+        ("CDα²", c.cd_alpha2 if c.cd_alpha2 is not None else "-", "", src["cd_alpha2"]),
+    ]
+    dyn = st.dynamic
+    if dyn is not None:
+        items += [("Sd (dynamic stability)", dyn.sd, "", "MEB ch. 10"),
+                  ("λ1 (fast damping)", dyn.lambda_fast, "1/s", "negative = damped"),
+                  ("λ2 (slow damping)", dyn.lambda_slow, "1/s", "negative = damped")]
+    else:
+        items.append(("Sd (dynamic stability)", "-", "", "needs [bullet.aero] cmq_cmad and cmpa"))
+    foot = [f"verdict: {st.verdict}",
+            "D uses the linear-theory ω2; the paper's '1.25 in' and its Eq 96 do not reproduce from its own "
+            "inputs (THEORY.md §3)."]
+    tab = _kv(f"Stability of {b.name} at the {where}", items, foot)
+    coning_key = out.key("small", "coning_radius")
+    doc = {
+        "profile": profile.name, "units": out.system, "at": "muzzle" if row is None else
+        {out.key("range", "range"): clean(out("range", row.range), 3), "time_s": clean(row.time, 5)},
+        out.key("velocity", "velocity"): clean(out("velocity", st.velocity), 2), "mach": clean(st.mach, 4),
+        "spin_rps": clean(st.spin, 2), "spin_rpm": clean(st.spin * 60, 0),
+        "sg": clean(st.sg, 4), "sg_source": st.sg_source, "sg_miller": clean(st.sg_miller, 4),
+        "sg_linear": clean(st.sg_linear, 4) if st.sg_linear is not None else None,
+        "R": clean(st.ratio, 4), "f1_hz": clean(st.f1, 3), "f2_hz": clean(st.f2, 3),
+        "f2_eq22_hz": clean(st.eq22_f2, 3), "t2_ms": clean(st.t2 * 1e3, 4), "tn_ms": clean(st.tn * 1e3, 4),
+        "qs_lb" if out.imperial else "qs_n": clean(st.qs / U.LBF if out.imperial else st.qs, 4),
+        out.key("small", "cone_apex_distance"): clean(out("small", st.apex_distance), 4),
+        "coning_angle_deg": clean(math.degrees(st.coning_angle), 4),
+        coning_key: clean(out("small", st.coning_radius), 6),
+        "iy_over_ix": clean(c.iy_over_ix, 4),
+        "coefficients": {"cd0": clean(c.cd0, 4), "cl_alpha": clean(c.cl_alpha, 4), "cm_alpha": clean(c.cm_alpha, 4),
+                         "cd_alpha2": clean(c.cd_alpha2, 4) if c.cd_alpha2 is not None else None,
+                         "cmq_cmad": c.cmq_cmad, "clp": clean(c.clp, 5) if c.clp is not None else None,
+                         "cmpa": c.cmpa, "ix_kgm2": c.ix, "iy_kgm2": c.iy},
+        "sd": clean(dyn.sd, 4) if dyn else None,
+        "lambda1_per_s": clean(dyn.lambda_fast, 4) if dyn else None,
+        "lambda2_per_s": clean(dyn.lambda_slow, 4) if dyn else None,
+        "dynamically_stable": dyn.stable if dyn else None,
+        "verdict": st.verdict, "sources": src,
+    }
+    return tab, doc
+
+
+def twist(tr, profile, out: Out) -> tuple[Tabular, dict]:
+    b = profile.bullet
+    d = b.diameter
+
+    c = tr.coefficients
+    items = [
+        ("hyper-stable twist (Eq 93)", f"{out('small', tr.hyper_stable):.2f} {out.unit('small')}/turn",
+         f"{tr.hyper_stable_cal:.2f} cal", f"e = {tr.e:g}, kx^-2 = {tr.kx_inv2:.3f} ({tr.kx_source})"),
+        ("coefficient of stability CSα (Eq 95)", tr.cs_alpha, "", "(CLα + CD0)²/(CMα CDα)"),
+        ("helix angle", tr.helix_deg, "deg", "180/n"),
+        ("Greenhill twist", f"{out('small', tr.greenhill):.2f} {out.unit('small')}/turn",
+         f"{tr.greenhill / d:.2f} cal", "150/L"),
+    ]
+    for sg, t in tr.miller:
+        items.append((f"Miller twist for Sg {sg:g}", f"{out('small', t):.2f} {out.unit('small')}/turn",
+                      f"{t / d:.2f} cal", f"{tr.spin(t) * 60:,.0f} rpm at the muzzle"))
+    items.append(("current twist", f"{out('small', tr.current):.2f} {out.unit('small')}/turn",
+                  f"{tr.current / d:.2f} cal", f"{tr.spin(tr.current) * 60:,.0f} rpm at the muzzle"))
+    items += [("CLα", c.cl_alpha, "", c.sources["cl_alpha"]), ("CD0", c.cd0, "", c.sources["cd0"]),
+              ("CMα", c.cm_alpha, "", c.sources["cm_alpha"]), ("CDα²", c.cd_alpha2, "", c.sources["cd_alpha2"])]
+    foot = [f"twist spin rates: hyper-stable {tr.spin(tr.hyper_stable) * 60:,.0f} rpm, Greenhill "
+            f"{tr.spin(tr.greenhill) * 60:,.0f} rpm",
+            "hyper-stable flight also needs Sg >= 2.5 at the muzzle and a coning angle below 0.10° (paper)"]
+    foot += [f"warning: {w}" for w in tr.warnings()]
+    tab = _kv(f"Twist for {b.name} at {out('velocity', tr.muzzle_velocity):.0f} {out.unit('velocity')}", items,
+              foot)
+    doc = {
+        "profile": profile.name, "units": out.system,
+        "hyper_stable_twist_cal": clean(tr.hyper_stable_cal, 3),
+        "hyper_stable_twist_in": clean(U.to(tr.hyper_stable, "in", "length"), 3),
+        "hyper_stable_twist_mm": clean(U.to(tr.hyper_stable, "mm", "length"), 2),
+        "hyper_stable_spin_rpm": clean(tr.spin(tr.hyper_stable) * 60, 0),
+        "e": tr.e, "kx_inv2": clean(tr.kx_inv2, 4), "kx_inv2_source": tr.kx_source,
+        "cs_alpha": clean(tr.cs_alpha, 5), "helix_angle_deg": clean(tr.helix_deg, 4),
+        "greenhill_twist_in": clean(U.to(tr.greenhill, "in", "length"), 3),
+        "greenhill_twist_mm": clean(U.to(tr.greenhill, "mm", "length"), 2),
+        "greenhill_twist_cal": clean(tr.greenhill / d, 3),
+        "miller": [{"sg": sg, "twist_in": clean(U.to(t, "in", "length"), 3),
+                    "twist_mm": clean(U.to(t, "mm", "length"), 2), "twist_cal": clean(t / d, 3),
+                    "spin_rpm": clean(tr.spin(t) * 60, 0)} for sg, t in tr.miller],
+        "current_twist_in": clean(U.to(tr.current, "in", "length"), 3),
+        "current_spin_rpm": clean(tr.spin(tr.current) * 60, 0),
+        "max_spin_rpm": clean(tr.max_spin * 60, 0) if tr.max_spin else None,
+        "warnings": tr.warnings(),
+        "coefficients": {"cl_alpha": clean(c.cl_alpha, 4), "cd0": clean(c.cd0, 4), "cm_alpha": clean(c.cm_alpha, 4),
+                         "cd_alpha2": clean(c.cd_alpha2, 4)},
+        "sources": c.sources,
+    }
+    return tab, doc
+
+
+def jump(results, ranges, profile, out: Out) -> tuple[list[Tabular], dict]:
+    from .jump import impact_offset
+
+    tabs = []
+    rows_doc = []
+    sign_note = ("right-hand twist: a wind from the left jumps the bullet down, from the right up"
+                 if profile.rifle.twist_sign > 0 else
+                 "left-hand twist: a wind from the left jumps the bullet up, from the right down")
+    summary_cols = [Column("wind_from", "wind from", None, "left"),
+                    Column(out.key("wind", "crosswind"), f"crosswind {out.unit('wind')}", 2),
+                    Column("vertical_mrad", "coning mrad", 4), Column("vertical_moa", "coning MOA", 4),
+                    Column("horizontal_mrad", "horizontal mrad", 4),
+                    Column("firing_point_mrad", "firing-point mrad", 4), Column("mccoy_mrad", "McCoy mrad", 4),
+                    Column("mccoy_adjusted_mrad", "McCoy+CD mrad", 4), Column("litz_mrad", "Litz mrad", 4)]
+    summary_cols += [Column(f"off_{k}", f"{out('range', r):.0f} {out.unit('range')} {out.unit('drop')}", 2)
+                     for k, r in enumerate(ranges)]
+    srows = []
+    for jr in results:
+        cj = jr.coning
+        fp = jr.firing_point.vertical if jr.firing_point else None
+        offsets = [{out.key("range", "range"): clean(out("range", r), 3),
+                    out.key("drop", "vertical"): clean(out("drop", impact_offset(cj.vertical, r)), 4)}
+                   for r in ranges]
+        row = {
+            "wind_from_clock": clean(U.clock_of(jr.wind_from), 3),
+            "wind_from_deg": clean(math.degrees(jr.wind_from) % 360, 3),
+            out.key("wind", "wind_speed"): clean(out("wind", jr.wind_speed), 4),
+            "crosswind_mph": clean(U.to(jr.crosswind, "mph", "velocity"), 4),
+            "crosswind_mps": clean(jr.crosswind, 4),
+            "vertical_mrad": clean(cj.vertical * 1e3, 5), "vertical_moa": clean(moa(cj.vertical), 5),
+            "horizontal_mrad": clean(cj.horizontal * 1e3, 5), "horizontal_moa": clean(moa(cj.horizontal), 5),
+            "firing_point_mrad": clean(fp * 1e3, 5) if fp is not None else None,
+            "firing_point_moa": clean(moa(fp), 5) if fp is not None else None,
+            "mccoy_mrad": clean(jr.mccoy * 1e3, 5), "mccoy_adjusted_mrad": clean(jr.mccoy_adjusted * 1e3, 5),
+            "litz_mrad": clean(jr.litz * 1e3, 5), "litz_moa": clean(moa(jr.litz), 5),
+            "gamma0_mrad": clean(cj.gamma0 * 1e3, 5), "R": clean(cj.ratio, 4), "N": cj.cycles,
+            "tn_ms": clean(cj.tn * 1e3, 4), "mean_vertical_yaw_mrad": clean(cj.mean_vertical_yaw * 1e3, 5),
+            "mean_horizontal_yaw_mrad": clean(cj.mean_horizontal_yaw * 1e3, 5),
+            "qs_lb": clean(cj.qs / U.LBF, 4), "impulse_lbs": clean(cj.impulse / U.LBF, 8),
+            "impulse_ns": clean(cj.impulse, 8),
+            "offsets": offsets,
+        }
+        rows_doc.append(row)
+        sr = {"wind_from": clock_text(jr.wind_from), out.key("wind", "crosswind"): out("wind", jr.crosswind),
+              "vertical_mrad": cj.vertical * 1e3, "vertical_moa": moa(cj.vertical),
+              "horizontal_mrad": cj.horizontal * 1e3, "firing_point_mrad": fp * 1e3 if fp is not None else None,
+              "mccoy_mrad": jr.mccoy * 1e3, "mccoy_adjusted_mrad": jr.mccoy_adjusted * 1e3,
+              "litz_mrad": jr.litz * 1e3}
+        for k, r in enumerate(ranges):
+            sr[f"off_{k}"] = out("drop", impact_offset(cj.vertical, r))
+        srows.append(sr)
+    st = results[0].stability
+    first = results[0].coning
+    foot = [sign_note,
+            f"intermediates: γ0 = W/V per row; R {st.ratio:.4f}, N {first.cycles}, T_N {st.tn * 1e3:.4f} ms, "
+            f"q·S {st.qs / U.LBF:.4f} lb, Sg {st.sg:.4f} ({st.sg_source})",
+            f"per row: " + "; ".join(f"{clock_text(r.wind_from)}: γ0 {r.coning.gamma0 * 1e3:.4f} mrad, mean vertical "
+                                     f"yaw {r.coning.mean_vertical_yaw * 1e3:.4f} mrad, impulse "
+                                     f"{r.coning.impulse / U.LBF:.4e} lb·s" for r in results),
+            "offsets: coning-theory jump x (range - 10 yd establishment distance), positive = up",
+            "the horizontal jump is transient (cancelled by ~20 yd) and is never applied to long-range impact",
+            f"firing-point variant: {results[0].firing_point_note}"]
+    tabs.append(Tabular(title=f"Crosswind aerodynamic jump: {profile.bullet.name}, "
+                        f"{out('velocity', profile.rifle.muzzle_velocity):.0f} {out.unit('velocity')}",
+                        columns=summary_cols, rows=srows, footer=foot))
+    doc = {"profile": profile.name, "units": out.system, "twist": "right" if profile.rifle.twist_sign > 0 else "left",
+           "sign_convention": sign_note, "sg": clean(st.sg, 4), "sg_source": st.sg_source,
+           "R": clean(st.ratio, 4), "N": first.cycles, "tn_ms": clean(st.tn * 1e3, 4),
+           "qs_lb": clean(st.qs / U.LBF, 4), "establishment_distance_yd": 10.0,
+           "firing_point_note": results[0].firing_point_note, "rows": rows_doc}
+    return tabs, doc
+
+
+def drift(dr, profile, out: Out, methods: list[str]) -> tuple[list[Tabular], dict]:
+    d_unit = out.unit("drop")
+    cols = [Column(out.key("range", "range"), f"range {out.unit('range')}", 0),
+            Column("time_s", "time s", 3),
+            Column(out.key("drop", "drop_bore"), f"drop from bore {d_unit}", 2)]
+    labels = {"scf": "ScF", "coning": "coning", "litz": "Litz"}
+    for m in methods:
+        key = {"scf": "spin_drift", "coning": "spin_drift_coning", "litz": "spin_drift_litz"}[m]
+        cols += [Column(out.key("drop", key), f"{labels[m]} {d_unit}", 2),
+                 Column(f"{key}_moa", f"{labels[m]} MOA", 2), Column(f"{key}_mil", f"{labels[m]} mil", 3)]
+    cols += [Column("scf_local", "SD/drop", 4), Column("yaw_of_repose_mrad", "β_R mrad", 4),
+             Column("f2_hz", "f2 Hz", 2)]
+    rows = []
+    for r in dr.rows:
+        row = {out.key("range", "range"): out("range", r.range), "time_s": r.time,
+               out.key("drop", "drop_bore"): out("drop", r.drop_bore),
+               "scf_local": r.scf_local, "yaw_of_repose_mrad": r.yaw_of_repose * 1e3 if r.yaw_of_repose else None,
+               "f2_hz": r.f2}
+        for m in ("scf", "coning", "litz"):
+            key = {"scf": "spin_drift", "coning": "spin_drift_coning", "litz": "spin_drift_litz"}[m]
+            v = dr.value(r, m)
+            row[out.key("drop", key)] = out("drop", v) if v is not None else None
+            ang = math.atan2(v, r.range) if v is not None and r.range > 0 else None
+            row[f"{key}_moa"] = moa(ang) if ang is not None else None
+            row[f"{key}_mil"] = mil(ang) if ang is not None else None
+        rows.append(row)
+    fp = dr.firing_point
+    foot = ["positive = right (toward the twist for RH)",
+            f"firing-point ScF (Boatright & Ruiz): {dr.firing_point_note}" if fp else
+            f"firing-point ScF: not available ({dr.firing_point_note})",
+            f"coning integration: {dr.coning_note}; SD/drop shows the paper's 'nearly constant beyond 150 yd'",
+            f"Litz: 1.25 (Sg + 1.2) TOF^1.83 with Sg {dr.sg:.3f} ({dr.sources.get('sg')})"]
+    tabs = [Tabular(title=f"Spin drift: {profile.bullet.name}", columns=cols, rows=rows, footer=foot)]
+    if fp:
+        items = [("t_ss (to Mach 1.2)", fp.t_ss, "s", "point-mass solver"),
+                 ("V_T", out("velocity", fp.v_t), out.unit("velocity"), "Mach 1.2"),
+                 ("k_V = ln(V_T/V0)", fp.k_v, "", ""), ("k_ω", fp.k_omega, "", "-(0.585 + 0.0321/d_in) t_ss"),
+                 ("s = k_V + k_ω", fp.s, "", ""), ("Iy/Ix", fp.iy_over_ix, "", dr.sources.get("firing_point", "")),
+                 ("R", fp.ratio, "", f"Sg {dr.sg:.3f}"), ("f2 at the muzzle", fp.f2, "Hz", ""),
+                 ("β_R (yaw of repose)", fp.yaw_of_repose * 1e3, "mrad", ""),
+                 ("QTS", fp.qts / U.LBF, "lb", "S (ρ/2) V_T²"), ("CL0", fp.cl0, "", "CLα(M0) sqrt(0.2720/BC_G7)"),
+                 ("CL", fp.cl, "", ""), ("ScF", fp.scf, "", "0.388132 QTS β_R CL / W"),
+                 ("BC_G7", fp.bc_g7 / (U.LB / U.INCH**2), "lb/in²", dr.sources.get("bc_g7", ""))]
+        tabs.append(_kv("Firing-point intermediates", items))
+    doc = {"profile": profile.name, "units": out.system, "methods": methods,
+           "scf": clean(fp.scf, 6) if fp else None,
+           "yaw_of_repose_mrad": clean(fp.yaw_of_repose * 1e3, 5) if fp else None,
+           "t_ss_s": clean(fp.t_ss, 5) if fp else None,
+           "firing_point": None if not fp else {
+               "t_ss_s": clean(fp.t_ss, 5), out.key("velocity", "v_t"): clean(out("velocity", fp.v_t), 3),
+               "k_v": clean(fp.k_v, 6), "k_omega": clean(fp.k_omega, 6), "s": clean(fp.s, 6),
+               "iy_over_ix": clean(fp.iy_over_ix, 5), "R": clean(fp.ratio, 5), "f2_hz": clean(fp.f2, 4),
+               "yaw_of_repose_mrad": clean(fp.yaw_of_repose * 1e3, 5), "qts_lb": clean(fp.qts / U.LBF, 5),
+               "cl0": clean(fp.cl0, 5), "cl": clean(fp.cl, 5), "scf": clean(fp.scf, 6),
+               "bc_g7": clean(fp.bc_g7 / (U.LB / U.INCH**2), 5)},
+           "firing_point_note": dr.firing_point_note, "coning_note": dr.coning_note,
+           "sg": clean(dr.sg, 4), "sources": dr.sources,
+           "rows": []}
+    for r in rows:
+        j = {}
+        for k, v in r.items():
+            j[k] = clean(v, 5) if isinstance(v, float) else v
+        rr = dr.rows[len(doc["rows"])]
+        j["range_yd"] = clean(U.to(rr.range, "yd", "length"), 3)
+        j["drop_bore_in"] = clean(U.to(rr.drop_bore, "in", "length"), 4)
+        for m, key in (("scf", "spin_drift_in"), ("coning", "spin_drift_coning_in"), ("litz", "spin_drift_litz_in")):
+            v = dr.value(rr, m)
+            j[key] = clean(U.to(v, "in", "length"), 4) if v is not None else None
+        j["yaw_of_repose_classic_mrad"] = clean(rr.yaw_of_repose_classic * 1e3, 5) if rr.yaw_of_repose_classic else None
+        j["spin_rps"] = clean(rr.spin, 2) if rr.spin else None
+        doc["rows"].append(j)
+    return tabs, doc
