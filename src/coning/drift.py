@@ -90,6 +90,7 @@ class ConingSample:
     yaw_of_repose_classic: float
     lateral_velocity: float
     drift: float  # m, magnitude (toward the twist)
+    drift_classic: float  # m, the same integration with McCoy's classic β_R
 
 
 def coning_integration(times, velocities, machs, densities, model: _aero.AeroModel, spin0: float,
@@ -104,20 +105,26 @@ def coning_integration(times, velocities, machs, densities, model: _aero.AeroMod
     spins = spin_history(times, velocities, machs, densities, model, spin0)
     out: list[ConingSample] = []
     prev = None
-    vr = sd = 0.0
+    vr = sd = vr_c = sd_c = 0.0
     for t, v, m, rho, p in zip(times, velocities, machs, densities, spins):
         c = model.at(m)
         sg = _aero.linear_sg(c.ix, c.iy, p, rho, area, b.diameter, v, c.cm_alpha) * sg_scale
         f2 = c.ix / c.iy * p / (stability_ratio(sg) + 1.0)
         beta = adjusted_yaw_of_repose(g, f2, v)
-        acc = 0.5 * rho * v * v * area * c.cl_alpha * beta / b.mass
+        beta_c = classic_yaw_of_repose(g, f2, v)
+        lift_per_rad = 0.5 * rho * v * v * area * c.cl_alpha / b.mass
+        acc, acc_c = lift_per_rad * beta, lift_per_rad * beta_c
         if prev is not None:
             dt = t - prev[0]
-            vr_new = vr + 0.5 * (acc + prev[1]) * dt
-            sd += 0.5 * (vr + vr_new) * dt
-            vr = vr_new
-        out.append(ConingSample(time=t, spin=p, sg=sg, f2=f2, yaw_of_repose=beta,
-                                yaw_of_repose_classic=classic_yaw_of_repose(g, f2, v), lateral_velocity=vr,
-                                drift=sd))
-        prev = (t, acc)
+            vr, sd = _trapezoid_twice(vr, sd, prev[1], acc, dt)
+            vr_c, sd_c = _trapezoid_twice(vr_c, sd_c, prev[2], acc_c, dt)
+        out.append(ConingSample(time=t, spin=p, sg=sg, f2=f2, yaw_of_repose=beta, yaw_of_repose_classic=beta_c,
+                                lateral_velocity=vr, drift=sd, drift_classic=sd_c))
+        prev = (t, acc, acc_c)
     return out
+
+
+def _trapezoid_twice(velocity: float, position: float, acc0: float, acc1: float, dt: float):
+    """One trapezoid step of Eq 68 (velocity from acceleration) and Eq 69 (drift from velocity)."""
+    v1 = velocity + 0.5 * (acc0 + acc1) * dt
+    return v1, position + 0.5 * (velocity + v1) * dt

@@ -151,7 +151,7 @@ def emit(tabs: list[Tabular], fmt: str, json_doc: dict | None = None, out=None) 
     if fmt == "json":
         return to_json(json_doc if json_doc is not None else {"rows": json_rows(tabs[0])})
     if fmt == "csv":
-        return "\n".join(to_csv(t) for t in tabs)
+        return to_csv(tabs[0])  # one table per stream: the main one; the rest are in the JSON
     if fmt == "markdown":
         return "\n".join(to_markdown(t) for t in tabs)
     for t in tabs:  # validate before printing anything

@@ -161,6 +161,7 @@ class DriftRow:
     velocity: float
     scf: float | None  # firing-point SD (signed, right positive)
     coning: float | None  # coning-integration SD (signed)
+    coning_classic: float | None  # the same with McCoy's classic β_R (signed)
     litz: float
     scf_local: float | None  # coning SD / |drop from bore|
     yaw_of_repose: float | None  # adjusted classic at this point, rad
@@ -172,8 +173,9 @@ class DriftRow:
 @dataclass(frozen=True)
 class DriftResult:
     firing_point: _drift.FiringPointScF | None
-    firing_point_note: str
+    firing_point_note: str  # why the firing-point ScF is missing, if it is
     coning_note: str
+    transonic: _traj.Row | None
     sg: float
     twist_sign: int
     rows: tuple[DriftRow, ...]
@@ -226,7 +228,7 @@ def drift(profile: Profile, ranges, *, sg: float | None = None, stab: _stab.Stab
         fp = _drift.firing_point_scf(v0=m.velocity, v_t=transonic.velocity, t_ss=transonic.time,
                                      diameter=b.diameter, twist=r.twist, iy_over_ix=ratio, sg=st.sg, rho=m.rho,
                                      mass=b.mass, cl_alpha_muzzle=cla, bc_g7=bc7)
-        fp_note = f"t_ss {transonic.time:.4f} s to Mach 1.2 at {transonic.range:.1f} m"
+        fp_note = ""
 
     dense = list(traj.dense)
     airs = [_traj.air_along(sh, row) for row in dense]
@@ -249,12 +251,14 @@ def drift(profile: Profile, ranges, *, sg: float | None = None, stab: _stab.Stab
         con_sd = sign * s.drift if s else None
         out.append(DriftRow(
             range=row.range, time=row.time, drop_bore=row.drop_bore, velocity=row.velocity, scf=scf_sd,
-            coning=con_sd, litz=sign * _drift.litz_drift(st.sg, row.time),
+            coning=con_sd, coning_classic=sign * s.drift_classic if s else None,
+            litz=sign * _drift.litz_drift(st.sg, row.time),
             scf_local=(s.drift / abs(row.drop_bore)) if s and abs(row.drop_bore) > 1e-6 else None,
             yaw_of_repose=s.yaw_of_repose if s else None,
             yaw_of_repose_classic=s.yaw_of_repose_classic if s else None,
             f2=s.f2 if s else None, spin=s.spin if s else None))
-    return DriftResult(firing_point=fp, firing_point_note=fp_note, coning_note=coning_note, sg=st.sg,
+    return DriftResult(firing_point=fp, firing_point_note=fp_note, coning_note=coning_note, transonic=transonic,
+                       sg=st.sg,
                        twist_sign=sign, rows=tuple(out), sources=sources)
 
 

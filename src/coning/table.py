@@ -93,9 +93,7 @@ def build(profile: Profile, ranges=None, *, jump: bool = True, jump_method: str 
                 jc = Correction("crosswind jump", False, jump_method, jr.firing_point_note)
                 jump_angle = 0.0
             else:
-                jc = Correction("crosswind jump", True, jump_method,
-                                f"{jump_method} method, from {_jump.ESTABLISHMENT_DISTANCE:.3f} m on",
-                                angle=jump_angle)
+                jc = Correction("crosswind jump", True, jump_method, f"{jump_method} method", angle=jump_angle)
     drift_by_range: dict[float, float] = {}
     dc = Correction("spin drift", False, None, "off (--no-spin-drift)")
     if spin_drift:

@@ -10,6 +10,7 @@ import math
 from dataclasses import dataclass
 
 from . import units as U
+from .jump import ESTABLISHMENT_DISTANCE
 from .render import Column, Tabular, clean, json_rows
 
 
@@ -107,6 +108,9 @@ def _correction_text(c, out: Out, axis: str) -> str:
     if not c.applied:
         return f"{c.name}: not applied ({c.detail})"
     text = f"{c.name}: {c.detail}; {out('drop', c.at_last_range):+.2f} {out.unit('drop')} {axis} at the last range"
+    if c.angle is not None:
+        est = out("range", ESTABLISHMENT_DISTANCE)
+        text += f", applied from {est:.0f} {out.unit('range')} on"
     if c.angle is not None:
         text += f" ({c.angle * 1e3:+.4f} mrad)"
     return text
@@ -332,6 +336,7 @@ def twist(tr, profile, out: Out) -> tuple[Tabular, dict]:
 def jump(results, ranges, profile, out: Out) -> tuple[list[Tabular], dict]:
     from .jump import impact_offset
 
+    est = out("range", ESTABLISHMENT_DISTANCE)
     tabs = []
     rows_doc = []
     sign_note = ("right-hand twist: a wind from the left jumps the bullet down, from the right up"
@@ -388,7 +393,8 @@ def jump(results, ranges, profile, out: Out) -> tuple[list[Tabular], dict]:
             f"per row: " + "; ".join(f"{clock_text(r.wind_from)}: γ0 {r.coning.gamma0 * 1e3:.4f} mrad, mean vertical "
                                      f"yaw {r.coning.mean_vertical_yaw * 1e3:.4f} mrad, impulse "
                                      f"{r.coning.impulse / U.LBF:.4e} lb·s" for r in results),
-            "offsets: coning-theory jump x (range - 10 yd establishment distance), positive = up",
+            f"offsets: coning-theory jump x (range - {est:.0f} {out.unit('range')} establishment distance), "
+            "positive = up",
             "the horizontal jump is transient (cancelled by ~20 yd) and is never applied to long-range impact",
             f"firing-point variant: {results[0].firing_point_note}"]
     tabs.append(Tabular(title=f"Crosswind aerodynamic jump: {profile.bullet.name}, "
@@ -397,7 +403,7 @@ def jump(results, ranges, profile, out: Out) -> tuple[list[Tabular], dict]:
     doc = {"profile": profile.name, "units": out.system, "twist": "right" if profile.rifle.twist_sign > 0 else "left",
            "sign_convention": sign_note, "sg": clean(st.sg, 4), "sg_source": st.sg_source,
            "R": clean(st.ratio, 4), "N": first.cycles, "tn_ms": clean(st.tn * 1e3, 4),
-           "qs_lb": clean(st.qs / U.LBF, 4), "establishment_distance_yd": 10.0,
+           "qs_lb": clean(st.qs / U.LBF, 4), out.key("range", "establishment_distance"): clean(est, 3),
            "firing_point_note": results[0].firing_point_note, "rows": rows_doc}
     return tabs, doc
 
@@ -412,14 +418,18 @@ def drift(dr, profile, out: Out, methods: list[str]) -> tuple[list[Tabular], dic
         key = {"scf": "spin_drift", "coning": "spin_drift_coning", "litz": "spin_drift_litz"}[m]
         cols += [Column(out.key("drop", key), f"{labels[m]} {d_unit}", 2),
                  Column(f"{key}_moa", f"{labels[m]} MOA", 2), Column(f"{key}_mil", f"{labels[m]} mil", 3)]
+    if "coning" in methods:
+        cols.append(Column(out.key("drop", "spin_drift_classic"), f"classic β_R {d_unit}", 2))
     cols += [Column("scf_local", "SD/drop", 4), Column("yaw_of_repose_mrad", "β_R mrad", 4),
-             Column("f2_hz", "f2 Hz", 2)]
+             Column("yaw_of_repose_classic_mrad", "classic β_R mrad", 4), Column("f2_hz", "f2 Hz", 2)]
     rows = []
     for r in dr.rows:
         row = {out.key("range", "range"): out("range", r.range), "time_s": r.time,
                out.key("drop", "drop_bore"): out("drop", r.drop_bore),
                "scf_local": r.scf_local, "yaw_of_repose_mrad": r.yaw_of_repose * 1e3 if r.yaw_of_repose else None,
-               "f2_hz": r.f2}
+               "yaw_of_repose_classic_mrad": r.yaw_of_repose_classic * 1e3 if r.yaw_of_repose_classic else None,
+               out.key("drop", "spin_drift_classic"): out("drop", r.coning_classic),
+               "f2_hz": r.f2, "spin_rps": r.spin}
         for m in ("scf", "coning", "litz"):
             key = {"scf": "spin_drift", "coning": "spin_drift_coning", "litz": "spin_drift_litz"}[m]
             v = dr.value(r, m)
@@ -430,9 +440,11 @@ def drift(dr, profile, out: Out, methods: list[str]) -> tuple[list[Tabular], dic
         rows.append(row)
     fp = dr.firing_point
     foot = ["positive = right (toward the twist for RH)",
-            f"firing-point ScF (Boatright & Ruiz): {dr.firing_point_note}" if fp else
+            f"firing-point ScF (Boatright & Ruiz): t_ss {dr.transonic.time:.4f} s to Mach 1.2 at "
+            f"{out('range', dr.transonic.range):.1f} {out.unit('range')}" if fp else
             f"firing-point ScF: not available ({dr.firing_point_note})",
             f"coning integration: {dr.coning_note}; SD/drop shows the paper's 'nearly constant beyond 150 yd'",
+            "classic β_R: the same integration with McCoy's β_R = P·G/M = g/(2π f2 V), 1/π of Eq 66",
             f"Litz: 1.25 (Sg + 1.2) TOF^1.83 with Sg {dr.sg:.3f} ({dr.sources.get('sg')})"]
     tabs = [Tabular(title=f"Spin drift: {profile.bullet.name}", columns=cols, rows=rows, footer=foot)]
     if fp:
@@ -459,18 +471,5 @@ def drift(dr, profile, out: Out, methods: list[str]) -> tuple[list[Tabular], dic
                "bc_g7": clean(fp.bc_g7 / (U.LB / U.INCH**2), 5)},
            "firing_point_note": dr.firing_point_note, "coning_note": dr.coning_note,
            "sg": clean(dr.sg, 4), "sources": dr.sources,
-           "rows": []}
-    for r in rows:
-        j = {}
-        for k, v in r.items():
-            j[k] = clean(v, 5) if isinstance(v, float) else v
-        rr = dr.rows[len(doc["rows"])]
-        j["range_yd"] = clean(U.to(rr.range, "yd", "length"), 3)
-        j["drop_bore_in"] = clean(U.to(rr.drop_bore, "in", "length"), 4)
-        for m, key in (("scf", "spin_drift_in"), ("coning", "spin_drift_coning_in"), ("litz", "spin_drift_litz_in")):
-            v = dr.value(rr, m)
-            j[key] = clean(U.to(v, "in", "length"), 4) if v is not None else None
-        j["yaw_of_repose_classic_mrad"] = clean(rr.yaw_of_repose_classic * 1e3, 5) if rr.yaw_of_repose_classic else None
-        j["spin_rps"] = clean(rr.spin, 2) if rr.spin else None
-        doc["rows"].append(j)
+           "rows": [{k: clean(v, 5) if isinstance(v, float) else v for k, v in r.items()} for r in rows]}
     return tabs, doc
