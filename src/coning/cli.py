@@ -176,7 +176,8 @@ def _load(ref: Optional[str], overrides: dict, units: Optional[str]):
         base = P.load(ref) if any(v is not None for v in overrides.values()) else None
         system = base.table.units if base is not None else "imperial"
     prof = P.load(ref, overrides_from(overrides, system))
-    return prof, Out_(units or prof.table.units)
+    STATE["system"] = units or prof.table.units
+    return prof, Out_(STATE["system"])
 
 
 def Out_(system: str):
@@ -457,7 +458,7 @@ def main(argv: Optional[list[str]] = None) -> int:
 
     from .aero import AeroInputError
     from .render import RenderError
-    from .trajectory import TrajectoryError
+    from .trajectory import RangeNotReached, TrajectoryError
 
     args = sys.argv[1:] if argv is None else argv
     try:
@@ -469,6 +470,8 @@ def main(argv: Optional[list[str]] = None) -> int:
     except click_exc.UsageError as exc:
         hint = f" (see 'coning {exc.ctx.info_name if exc.ctx and exc.ctx.parent else ''} --help')".replace("  ", " ")
         _fail(exc.format_message() + hint)
+    except RangeNotReached as exc:
+        _fail(_not_reached(exc))
     except (ProfileError, U.UnitError, UsageProblem, AeroInputError, TrajectoryError, RenderError) as exc:
         _fail(str(exc))
     except typer_exc.Abort:
@@ -479,6 +482,15 @@ def main(argv: Optional[list[str]] = None) -> int:
     except ValueError as exc:  # an impossible physical state found by the physics (e.g. Sg <= 1)
         _fail(str(exc))
     return 2
+
+
+def _not_reached(exc) -> str:
+    out = Out_(STATE.get("system", "imperial"))
+    unit = out.unit("range")
+    last = (f"the last requested range reached is {out('range', exc.last_reached):.0f} {unit}"
+            if exc.last_reached is not None else "no requested range is reached")
+    return (f"range {out('range', exc.requested):.0f} {unit} is not reached: the bullet slows below the "
+            f"solver's minimum velocity at about {out('range', exc.stopped_at):.0f} {unit}; {last}")
 
 
 def _fail(message: str) -> None:

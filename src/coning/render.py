@@ -25,6 +25,11 @@ class Column:
     header: str  # human header, with its unit
     digits: int | None = 2  # decimals; None = text
     align: str = "right"
+    json_digits: int | None = None  # decimals in JSON when finer than on screen
+
+    @property
+    def data_digits(self) -> int | None:
+        return self.json_digits if self.json_digits is not None else self.digits
 
 
 @dataclass
@@ -76,7 +81,7 @@ def to_json(doc: dict) -> str:
 
 
 def json_rows(tab: Tabular) -> list[dict[str, Any]]:
-    return [{c.key: clean(r.get(c.key), c.digits) for c in tab.columns if c.key in r} for r in tab.rows]
+    return [{c.key: clean(r.get(c.key), c.data_digits) for c in tab.columns if c.key in r} for r in tab.rows]
 
 
 def to_csv(tab: Tabular) -> str:
@@ -84,7 +89,7 @@ def to_csv(tab: Tabular) -> str:
     w = csv.writer(buf, lineterminator="\n")
     w.writerow([c.key for c in tab.columns])
     for r in tab.rows:
-        w.writerow(["" if r.get(c.key) is None else _text(r.get(c.key), c.digits) for c in tab.columns])
+        w.writerow(["" if r.get(c.key) is None else _text(r.get(c.key), c.data_digits) for c in tab.columns])
     return buf.getvalue()
 
 

@@ -120,27 +120,27 @@ def range_table(rt, out: Out) -> tuple[Tabular, dict]:
     p = rt.profile
     click = p.rifle.click
     cols = [
-        Column(out.key("range", "range"), f"range {out.unit('range')}", 0),
-        Column(out.key("drop", "drop"), f"drop {out.unit('drop')}", 2),
-        Column("elevation_moa", "elev MOA", 2),
-        Column("elevation_mil", "elev mil", 2),
+        Column(out.key("range", "range"), f"range {out.unit('range')}", 0, json_digits=3),
+        Column(out.key("drop", "drop"), f"drop {out.unit('drop')}", 2, json_digits=3),
+        Column("elevation_moa", "elev MOA", 2, json_digits=4),
+        Column("elevation_mil", "elev mil", 2, json_digits=4),
     ]
     if click:
         cols.append(Column("elevation_clicks", "elev clicks", 0))
     cols += [
-        Column(out.key("drop", "windage"), f"wind {out.unit('drop')}", 2),
-        Column("windage_moa", "wind MOA", 2),
-        Column("windage_mil", "wind mil", 2),
+        Column(out.key("drop", "windage"), f"wind {out.unit('drop')}", 2, json_digits=3),
+        Column("windage_moa", "wind MOA", 2, json_digits=4),
+        Column("windage_mil", "wind mil", 2, json_digits=4),
     ]
     if click:
         cols.append(Column("windage_clicks", "wind clicks", 0))
     cols += [
-        Column(out.key("velocity", "velocity"), f"velocity {out.unit('velocity')}", 1),
-        Column("mach", "Mach", 3),
-        Column(out.energy_key, out.energy_header, 0),
-        Column("time_s", "time s", 4),
-        Column(out.key("drop", "spin_drift"), f"spin drift {out.unit('drop')}", 2),
-        Column(out.key("drop", "jump"), f"jump {out.unit('drop')}", 2),
+        Column(out.key("velocity", "velocity"), f"velocity {out.unit('velocity')}", 1, json_digits=2),
+        Column("mach", "Mach", 3, json_digits=4),
+        Column(out.energy_key, out.energy_header, 0, json_digits=1),
+        Column("time_s", "time s", 4, json_digits=5),
+        Column(out.key("drop", "spin_drift"), f"spin drift {out.unit('drop')}", 2, json_digits=3),
+        Column(out.key("drop", "jump"), f"jump {out.unit('drop')}", 2, json_digits=3),
     ]
     rows = []
     for r in rt.rows:
@@ -410,8 +410,8 @@ def jump(results, ranges, profile, out: Out) -> tuple[list[Tabular], dict]:
 
 def drift(dr, profile, out: Out, methods: list[str]) -> tuple[list[Tabular], dict]:
     d_unit = out.unit("drop")
-    cols = [Column(out.key("range", "range"), f"range {out.unit('range')}", 0),
-            Column("time_s", "time s", 3),
+    cols = [Column(out.key("range", "range"), f"range {out.unit('range')}", 0, json_digits=3),
+            Column("time_s", "time s", 3, json_digits=5),
             Column(out.key("drop", "drop_bore"), f"drop from bore {d_unit}", 2)]
     labels = {"scf": "ScF", "coning": "coning", "litz": "Litz"}
     for m in methods:
