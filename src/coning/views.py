@@ -348,8 +348,6 @@ def jump(results, ranges, profile, out: Out) -> tuple[list[Tabular], dict]:
                     Column("horizontal_mrad", "horizontal mrad", 4),
                     Column("firing_point_mrad", "firing-point mrad", 4), Column("mccoy_mrad", "McCoy mrad", 4),
                     Column("mccoy_adjusted_mrad", "McCoy+CD mrad", 4), Column("litz_mrad", "Litz mrad", 4)]
-    summary_cols += [Column(f"off_{k}", f"{out('range', r):.0f} {out.unit('range')} {out.unit('drop')}", 2)
-                     for k, r in enumerate(ranges)]
     srows = []
     for jr in results:
         cj = jr.coning
@@ -382,8 +380,6 @@ def jump(results, ranges, profile, out: Out) -> tuple[list[Tabular], dict]:
               "horizontal_mrad": cj.horizontal * 1e3, "firing_point_mrad": fp * 1e3 if fp is not None else None,
               "mccoy_mrad": jr.mccoy * 1e3, "mccoy_adjusted_mrad": jr.mccoy_adjusted * 1e3,
               "litz_mrad": jr.litz * 1e3}
-        for k, r in enumerate(ranges):
-            sr[f"off_{k}"] = out("drop", impact_offset(cj.vertical, r))
         srows.append(sr)
     st = results[0].stability
     first = results[0].coning
@@ -400,6 +396,14 @@ def jump(results, ranges, profile, out: Out) -> tuple[list[Tabular], dict]:
     tabs.append(Tabular(title=f"Crosswind aerodynamic jump: {profile.bullet.name}, "
                         f"{out('velocity', profile.rifle.muzzle_velocity):.0f} {out.unit('velocity')}",
                         columns=summary_cols, rows=srows, footer=foot))
+    off_cols = [Column(out.key("range", "range"), f"range {out.unit('range')}", 0, json_digits=3)]
+    off_cols += [Column(f"from_{k}", f"from {clock_text(jr.wind_from)} {out.unit('drop')}", 2)
+                 for k, jr in enumerate(results)]
+    off_rows = [{out.key("range", "range"): out("range", r),
+                 **{f"from_{k}": out("drop", impact_offset(jr.coning.vertical, r)) for k, jr in enumerate(results)}}
+                for r in ranges]
+    tabs.append(Tabular(title="Vertical impact offset of the coning-theory jump (positive = up)",
+                        columns=off_cols, rows=off_rows))
     doc = {"profile": profile.name, "units": out.system, "twist": "right" if profile.rifle.twist_sign > 0 else "left",
            "sign_convention": sign_note, "sg": clean(st.sg, 4), "sg_source": st.sg_source,
            "R": clean(st.ratio, 4), "N": first.cycles, "tn_ms": clean(st.tn * 1e3, 4),
