@@ -284,3 +284,17 @@ def test_validate_lists_every_problem(coning, tmp_path):
     assert any("rifle.twist_direction" in x for x in lines)
     ok = coning("profile", "validate", write(tmp_path, GOOD, "good.toml"))
     assert ok.returncode == 0
+
+
+def test_missing_aero_input_names_the_keys(coning, tmp_path):
+    f = write(tmp_path, GOOD)
+    _one_clear_line(coning("stability", f), "[bullet.inertia]", "[bullet.geometry]")
+    table = coning("table", f)
+    assert table.returncode == 0 and "[bullet.inertia]" in table.stdout  # the footer says what is missing
+
+
+def test_left_hand_twist_flag(coning_json):
+    rh = coning_json("jump", "--wind", "10", "--wind-from", "9oclock")
+    lh = coning_json("jump", "--wind", "10", "--wind-from", "9oclock", "--twist-direction", "left")
+    assert lh["rows"][0]["vertical_mrad"] == -rh["rows"][0]["vertical_mrad"]
+    assert lh["sign_convention"].startswith("left-hand twist")

@@ -187,7 +187,7 @@ def inertias(bullet: Bullet) -> tuple[float, float, dict[str, str]]:
             "(ogive_length, meplat_diameter, base_diameter, boattail_length, rtr) to estimate them")
     ix = bullet.mass * bullet.diameter**2 / KX_INV2_DEFAULT
     ratio = inertia_ratio_estimate(bullet.geometry, bullet.mass, bullet.diameter, bullet.length_cal)
-    return ix, ix * ratio, {"ix": SRC_KX_DEFAULT, "iy": SRC_GEOMETRY + " (Iy/Ix)"}
+    return ix, ix * ratio, {"ix": SRC_KX_DEFAULT, "iy": "Ix x the geometry estimate of Iy/Ix (THEORY.md §3)"}
 
 
 @dataclass(frozen=True)

@@ -135,7 +135,8 @@ def with_shot_options(func):
     The wrapped function receives ``overrides`` (flag strings by name) instead.
     """
     sig = inspect.signature(func)
-    hints = typing.get_type_hints(func, include_extras=True)
+    # Commands in other modules may use this module's option types without importing each one.
+    hints = typing.get_type_hints(func, globalns={**globals(), **func.__globals__}, include_extras=True)
     params = [p.replace(annotation=hints.get(p.name, p.annotation)) for p in sig.parameters.values()
               if p.name != "overrides"]
     for name in OVERRIDES:

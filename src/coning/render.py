@@ -140,12 +140,12 @@ def print_rich(tabs: list[Tabular]) -> None:
 
     console = Console()
     for tab in tabs:
-        t = Table(title=tab.title, caption="\n".join(tab.footer) or None, caption_justify="left",
-                  header_style="bold", title_style="bold")
+        t = Table(caption="\n".join(tab.footer) or None, caption_justify="left", header_style="bold")
         for c in tab.columns:
             t.add_column(c.header, justify=c.align)
         for r in tab.rows:
             t.add_row(*[_text(r.get(c.key), c.digits) for c in tab.columns])
+        console.print(tab.title, style="bold", highlight=False, markup=False)
         for s in tab.subtitle:
             console.print(s, highlight=False, markup=False)
         console.print(t)

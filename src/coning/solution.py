@@ -176,6 +176,7 @@ class DriftResult:
     firing_point_note: str  # why the firing-point ScF is missing, if it is
     coning_note: str
     transonic: _traj.Row | None
+    coefficient_sources: dict[str, str]
     sg: float
     twist_sign: int
     rows: tuple[DriftRow, ...]
@@ -258,6 +259,7 @@ def drift(profile: Profile, ranges, *, sg: float | None = None, stab: _stab.Stab
             yaw_of_repose_classic=s.yaw_of_repose_classic if s else None,
             f2=s.f2 if s else None, spin=s.spin if s else None))
     return DriftResult(firing_point=fp, firing_point_note=fp_note, coning_note=coning_note, transonic=transonic,
+                       coefficient_sources=dict(st.sources),
                        sg=st.sg,
                        twist_sign=sign, rows=tuple(out), sources=sources)
 

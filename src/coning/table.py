@@ -55,6 +55,7 @@ class RangeTable:
     spin_drift: Correction
     sg: float | None = None
     notes: tuple[str, ...] = field(default=())
+    sources: dict[str, str] = field(default_factory=dict)
 
 
 def dial_angles(range_: float, drop: float, windage: float) -> tuple[float, float]:
@@ -126,4 +127,5 @@ def build(profile: Profile, ranges=None, *, jump: bool = True, jump_method: str 
         jc = Correction(jc.name, jc.applied, jc.method, jc.detail, rows[-1].jump, jc.angle)
         dc = Correction(dc.name, dc.applied, dc.method, dc.detail, rows[-1].spin_drift, dc.angle)
     return RangeTable(profile=profile, elevation=elevation, rows=tuple(rows), events=traj.events, jump=jc,
-                      spin_drift=dc, sg=stab.sg if stab else None, notes=tuple(notes))
+                      spin_drift=dc, sg=stab.sg if stab else None, notes=tuple(notes),
+                      sources=dict(stab.sources) if stab else {})

@@ -170,6 +170,10 @@ def range_table(rt, out: Out) -> tuple[Tabular, dict]:
     for e in rt.events:
         foot.append(f"{e.kind} (Mach {1.2 if e.kind == 'transonic' else 1.0:.1f}) at "
                     f"{out('range', e.range):.1f} {out.unit('range')}, {e.time:.3f} s")
+    if rt.sources:
+        src = rt.sources
+        foot.append(f"aerodynamics: Sg {rt.sg:.3f} by {src['sg']}; CLα {src['cl_alpha']}; CMα {src['cm_alpha']}; "
+                    f"Iy/Ix {src['iy']}")
     foot += list(rt.notes)
     foot.append("drop below and windage right of the sight line are positive; dial values are corrections "
                 "(elevation up, windage right positive)")
@@ -181,6 +185,7 @@ def range_table(rt, out: Out) -> tuple[Tabular, dict]:
                  "bore_elevation_mil": clean(mil(rt.elevation), 5)},
         "conditions": conditions(p, out),
         "sg": clean(rt.sg, 4) if rt.sg is not None else None,
+        "sources": rt.sources,
         "corrections": {"jump": _correction_doc(rt.jump, out), "spin_drift": _correction_doc(rt.spin_drift, out)},
         "events": [{"kind": e.kind, out.key("range", "range"): clean(out("range", e.range), 2),
                     "time_s": clean(e.time, 5), out.key("velocity", "velocity"): clean(out("velocity", e.velocity), 2),
@@ -408,7 +413,7 @@ def jump(results, ranges, profile, out: Out) -> tuple[list[Tabular], dict]:
            "sign_convention": sign_note, "sg": clean(st.sg, 4), "sg_source": st.sg_source,
            "R": clean(st.ratio, 4), "N": first.cycles, "tn_ms": clean(st.tn * 1e3, 4),
            "qs_lb": clean(st.qs / U.LBF, 4), out.key("range", "establishment_distance"): clean(est, 3),
-           "firing_point_note": results[0].firing_point_note, "rows": rows_doc}
+           "firing_point_note": results[0].firing_point_note, "sources": st.sources, "rows": rows_doc}
     return tabs, doc
 
 
@@ -474,6 +479,6 @@ def drift(dr, profile, out: Out, methods: list[str]) -> tuple[list[Tabular], dic
                "cl0": clean(fp.cl0, 5), "cl": clean(fp.cl, 5), "scf": clean(fp.scf, 6),
                "bc_g7": clean(fp.bc_g7 / (U.LB / U.INCH**2), 5)},
            "firing_point_note": dr.firing_point_note, "coning_note": dr.coning_note,
-           "sg": clean(dr.sg, 4), "sources": dr.sources,
+           "sg": clean(dr.sg, 4), "sources": {**dr.coefficient_sources, **dr.sources},
            "rows": [{k: clean(v, 5) if isinstance(v, float) else v for k, v in r.items()} for r in rows]}
     return tabs, doc
