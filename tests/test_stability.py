@@ -78,7 +78,7 @@ def test_sources_fall_back(paper):
     assert c.sources["cd0"].startswith("drag model")
     assert c.sources["cl_alpha"] == aero.SRC_GEOMETRY
     assert c.sources["cm_alpha"].startswith("backed out from Miller")
-    assert c.sources["iy"].startswith("geometry")
+    assert "geometry estimate of Iy/Ix" in c.sources["iy"]
     bare = dataclasses.replace(b, geometry=None)
     with pytest.raises(aero.AeroInputError, match=r"\[bullet.inertia\]"):
         aero.build(bare, paper.rifle.twist, 853.44, 1.225, 288.15, 101325.0, 340.294)

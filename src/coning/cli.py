@@ -91,6 +91,16 @@ def _bare_number(text: str) -> bool:
         return False
 
 
+def flag_quantity(text: str, name: str, system: str) -> float:
+    """One flag's quantity in SI, with the OVERRIDES default unit for a bare number."""
+    _, dimension, imp, met = OVERRIDES[name]
+    value = f"{text} {imp if system == 'imperial' else met}" if _bare_number(text) else text
+    try:
+        return U.parse(value, dimension)
+    except U.UnitError as exc:
+        raise UsageProblem(f"--{name.replace('_', '-')}: {exc}") from None
+
+
 def overrides_from(values: dict[str, Optional[str]], system: str) -> dict[str, tuple[str, object]]:
     """Flag strings -> profile values; a bare number takes the unit system's default unit."""
     out: dict[str, tuple[str, object]] = {}
@@ -111,10 +121,7 @@ def overrides_from(values: dict[str, Optional[str]], system: str) -> dict[str, t
             value = raw
         else:
             value = f"{raw} {default}" if _bare_number(raw) else raw
-            try:
-                U.parse(value.removeprefix("1:") if name == "twist" else value, kind)
-            except U.UnitError as exc:
-                raise UsageProblem(f"{flag}: {exc}") from None
+            flag_quantity(raw.removeprefix("1:") if name == "twist" else raw, name, system)
         out[key] = (flag, value)
     return out
 
@@ -339,11 +346,7 @@ def jump_cmd(
     from . import solution, views
 
     prof, out = _load(profile, overrides, units)
-    if wind is None:
-        speed = prof.wind.speed
-    else:
-        speed = U.parse(f"{wind} {'mph' if out.imperial else 'm/s'}" if _bare_number(wind) else wind, "velocity") \
-            if _valid_quantity(wind, out, "--wind") else 0.0
+    speed = prof.wind.speed if wind is None else flag_quantity(wind, "wind", out.system)
     if speed < 0:
         raise UsageProblem("--wind: must not be negative")
     if wind_from is None:
@@ -360,15 +363,6 @@ def jump_cmd(
     results = [solution.jump(prof, speed, d, sg=sg, stab=st) for d in directions]
     tabs, doc = views.jump(results, ranges, prof, out)
     _emit(tabs, fmt, doc)
-
-
-def _valid_quantity(text: str, out, flag: str) -> bool:
-    value = f"{text} {'mph' if out.imperial else 'm/s'}" if _bare_number(text) else text
-    try:
-        U.parse(value, "velocity")
-    except U.UnitError as exc:
-        raise UsageProblem(f"{flag}: {exc}") from None
-    return True
 
 
 @app.command("drift")

@@ -179,8 +179,9 @@ class _Reader:
                 else:
                     self.check_keys(v, schema[k], key + ".")
 
-    def quantity(self, table: dict, key: str, prefix: str, dimension: str, *, positive: bool = False,
-                 default: float | None = None, allow_zero: bool = True) -> float | None:
+    def quantity(self, table: dict, key: str, prefix: str, dimension: str, *, sign: str | None = None,
+                 default: float | None = None) -> float | None:
+        """A quantity with units; ``sign`` is "positive" (> 0), "non-negative" (>= 0) or None."""
         dotted = prefix + key
         if key not in table:
             return default
@@ -189,8 +190,11 @@ class _Reader:
         except U.UnitError as exc:
             self.problem(dotted, str(exc))
             return default
-        if positive and not (value > 0 or (allow_zero and value == 0 and dimension != "mass")):
+        if sign == "positive" and not value > 0:
             self.problem(dotted, f"must be positive, got {table[key]!r}")
+            return default
+        if sign == "non-negative" and not value >= 0:
+            self.problem(dotted, f"must not be negative, got {table[key]!r}")
             return default
         return value
 
@@ -265,9 +269,9 @@ def parse_profile(data: dict, source: str, origins: dict[str, str] | None = None
         r.problem("schema", f"unsupported schema version {schema!r}; this coning reads schema = 1")
 
     b = _require(r, data, "bullet")
-    mass = r.quantity(b, "weight", "bullet.", "mass", positive=True, allow_zero=False)
-    diameter = r.quantity(b, "diameter", "bullet.", "length", positive=True, allow_zero=False)
-    length = r.quantity(b, "length", "bullet.", "length", positive=True, allow_zero=False)
+    mass = r.quantity(b, "weight", "bullet.", "mass", sign="positive")
+    diameter = r.quantity(b, "diameter", "bullet.", "length", sign="positive")
+    length = r.quantity(b, "length", "bullet.", "length", sign="positive")
     model = b.get("drag_model")
     drag_table = None
     bc = None
@@ -306,7 +310,7 @@ def parse_profile(data: dict, source: str, origins: dict[str, str] | None = None
         else:
             bc_v = r.number(b, "bc", "bullet.")
             bc = bc_si(bc_v) if bc_v else None
-    max_spin = r.quantity(b, "max_spin", "bullet.", "spin", positive=True, allow_zero=False)
+    max_spin = r.quantity(b, "max_spin", "bullet.", "spin", sign="positive")
 
     geometry = None
     g = b.get("geometry")
@@ -317,7 +321,7 @@ def parse_profile(data: dict, source: str, origins: dict[str, str] | None = None
             if vals[k] is not None and vals[k] < 0:
                 r.problem(f"bullet.geometry.{k}", f"must not be negative, got {vals[k]!r}")
                 vals[k] = None
-        dens = r.quantity(g, "average_density", "bullet.geometry.", "density", positive=True, allow_zero=False)
+        dens = r.quantity(g, "average_density", "bullet.geometry.", "density", sign="positive")
         if dens is None and "average_density" not in g:
             dens = U.parse("2750 gr/in^3", "density")
             defaults.append("bullet.geometry.average_density")
@@ -333,8 +337,8 @@ def parse_profile(data: dict, source: str, origins: dict[str, str] | None = None
     inertia = None
     it = b.get("inertia")
     if isinstance(it, dict):
-        ix = r.quantity(it, "ix", "bullet.inertia.", "inertia", positive=True, allow_zero=False)
-        iy = r.quantity(it, "iy", "bullet.inertia.", "inertia", positive=True, allow_zero=False)
+        ix = r.quantity(it, "ix", "bullet.inertia.", "inertia", sign="positive")
+        iy = r.quantity(it, "iy", "bullet.inertia.", "inertia", sign="positive")
         if ix is not None and iy is not None:
             inertia = Inertia(ix, iy)
         elif "ix" not in it or "iy" not in it:
@@ -367,11 +371,11 @@ def parse_profile(data: dict, source: str, origins: dict[str, str] | None = None
                         aero=aero, max_spin=max_spin)
 
     rf = _require(r, data, "rifle")
-    mv = r.quantity(rf, "muzzle_velocity", "rifle.", "velocity", positive=True, allow_zero=False)
+    mv = r.quantity(rf, "muzzle_velocity", "rifle.", "velocity", sign="positive")
     twist_v = None
     if "twist" in rf:
-        twist_v = r.quantity({"twist": _twist_text(rf["twist"])}, "twist", "rifle.", "length", positive=True,
-                             allow_zero=False)
+        twist_v = r.quantity({"twist": _twist_text(rf["twist"])}, "twist", "rifle.", "length",
+                             sign="positive")
     td = rf.get("twist_direction")
     sign = None
     if td is not None:
@@ -381,13 +385,13 @@ def parse_profile(data: dict, source: str, origins: dict[str, str] | None = None
             sign = -1
         else:
             r.problem("rifle.twist_direction", f'expected "right" or "left", got {td!r}')
-    sight = r.quantity(rf, "sight_height", "rifle.", "length", positive=True)
-    zero = r.quantity(rf, "zero_range", "rifle.", "length", positive=True, allow_zero=False)
-    click = r.quantity(rf, "click", "rifle.", "angle", positive=True, allow_zero=False)
+    sight = r.quantity(rf, "sight_height", "rifle.", "length", sign="non-negative")
+    zero = r.quantity(rf, "zero_range", "rifle.", "length", sign="positive")
+    click = r.quantity(rf, "click", "rifle.", "angle", sign="positive")
     scope_unit = rf.get("scope_unit")
     if scope_unit is None:
-        scope_unit = "mil" if isinstance(rf.get("click"), str) and "mil" in rf["click"].lower() \
-            or isinstance(rf.get("click"), str) and "mrad" in rf["click"].lower() else "moa"
+        click_text = rf.get("click") if isinstance(rf.get("click"), str) else ""
+        scope_unit = "mil" if any(u in click_text.lower() for u in ("mil", "mrad")) else "moa"
         defaults.append("rifle.scope_unit")
     elif not isinstance(scope_unit, str) or scope_unit.lower() not in ("moa", "mil"):
         r.problem("rifle.scope_unit", f'expected "moa" or "mil", got {scope_unit!r}')
@@ -404,7 +408,7 @@ def parse_profile(data: dict, source: str, origins: dict[str, str] | None = None
 
     w = data.get("wind", {})
     w = w if isinstance(w, dict) else {}
-    speed = r.quantity(w, "speed", "wind.", "velocity", positive=True, default=0.0)
+    speed = r.quantity(w, "speed", "wind.", "velocity", sign="non-negative", default=0.0)
     direction = 0.0
     if "from" in w:
         try:
@@ -443,7 +447,7 @@ def _air(r: _Reader, at: dict, defaults: list[str]) -> Air | None:
     temperature = r.quantity(at, "temperature", "atmosphere.", "temperature", default=base.temperature)
     if temperature is not None and temperature <= 0:
         r.problem("atmosphere.temperature", "must be above absolute zero")
-    pressure = r.quantity(at, "pressure", "atmosphere.", "pressure", positive=True, allow_zero=False,
+    pressure = r.quantity(at, "pressure", "atmosphere.", "pressure", sign="positive",
                           default=base.pressure)
     for k in ("temperature", "pressure"):
         if k not in at:
@@ -488,9 +492,9 @@ def _table(r: _Reader, t: dict, units: str, defaults: list[str]) -> TableSpec | 
             out.append(val)
         return TableSpec(tuple(sorted(set(out))), units, look or 0.0, True)
     d_start, d_stop, d_step = (U.parse(f"{v} {unit}", "length") for v in (100, 1000, 100))
-    start = r.quantity(t, "start", "table.", "length", positive=True, default=d_start)
-    stop = r.quantity(t, "stop", "table.", "length", positive=True, allow_zero=False, default=d_stop)
-    step = r.quantity(t, "step", "table.", "length", positive=True, allow_zero=False, default=d_step)
+    start = r.quantity(t, "start", "table.", "length", sign="non-negative", default=d_start)
+    stop = r.quantity(t, "stop", "table.", "length", sign="positive", default=d_stop)
+    step = r.quantity(t, "step", "table.", "length", sign="positive", default=d_step)
     for k in ("start", "stop", "step"):
         if k not in t:
             defaults.append(f"table.{k}")
