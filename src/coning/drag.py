@@ -42,6 +42,11 @@ def bc_si(bc_lb_in2: float) -> float:
 
 def interpolator(machs, cds, scale: float = 1.0):
     """A scalar ``cd(M)``: linear between table points, held constant beyond the ends."""
+    return _interpolator(tuple(machs), tuple(cds), scale)
+
+
+@cache
+def _interpolator(machs: tuple[float, ...], cds: tuple[float, ...], scale: float):
     m = [float(v) for v in machs]
     c = [float(v) * scale for v in cds]
     slope = [(c[k + 1] - c[k]) / (m[k + 1] - m[k]) for k in range(len(m) - 1)]
