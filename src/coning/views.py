@@ -119,21 +119,16 @@ def _correction_text(c, out: Out, axis: str) -> str:
 def range_table(rt, out: Out) -> tuple[Tabular, dict]:
     p = rt.profile
     click = p.rifle.click
-    cols = [
-        Column(out.key("range", "range"), f"range {out.unit('range')}", 0, json_digits=3),
-        Column(out.key("drop", "drop"), f"drop {out.unit('drop')}", 2, json_digits=3),
-        Column("elevation_moa", "elev MOA", 2, json_digits=4),
-        Column("elevation_mil", "elev mil", 2, json_digits=4),
-    ]
-    if click:
-        cols.append(Column("elevation_clicks", "elev clicks", 0))
-    cols += [
-        Column(out.key("drop", "windage"), f"wind {out.unit('drop')}", 2, json_digits=3),
-        Column("windage_moa", "wind MOA", 2, json_digits=4),
-        Column("windage_mil", "wind mil", 2, json_digits=4),
-    ]
-    if click:
-        cols.append(Column("windage_clicks", "wind clicks", 0))
+
+    def dial(name: str, label: str, offset: str, offset_label: str) -> list[Column]:
+        cols = [Column(out.key("drop", offset), f"{offset_label} {out.unit('drop')}", 2, json_digits=3),
+                Column(f"{name}_moa", f"{label} MOA", 2, json_digits=4),
+                Column(f"{name}_mil", f"{label} mil", 2, json_digits=4)]
+        return cols + ([Column(f"{name}_clicks", f"{label} clicks", 0)] if click else [])
+
+    cols = [Column(out.key("range", "range"), f"range {out.unit('range')}", 0, json_digits=3)]
+    cols += dial("elevation", "elev", "drop", "drop")
+    cols += dial("windage", "wind", "windage", "wind")
     cols += [
         Column(out.key("velocity", "velocity"), f"velocity {out.unit('velocity')}", 1, json_digits=2),
         Column("mach", "Mach", 3, json_digits=4),
