@@ -110,7 +110,6 @@ def test_quiet_leaves_data_only(coning, tmp_path):
     assert loud.stderr == f"wrote {tmp_path / 'd.html'}\n"  # stderr is not a terminal: no progress
 
 
-@pytest.mark.xfail(strict=True, reason="cli._emit keeps the table title under --quiet (help: 'No titles')")
 def test_quiet_drops_the_title(coning):
     lines = coning("-q", "table", "--range", "100,200").stdout.splitlines()
     assert lines[0].startswith("range yd") and len(lines) == 4

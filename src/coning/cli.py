@@ -231,9 +231,9 @@ def _emit(tabs, fmt, doc):
     from . import render
 
     _check_choice(fmt, render.FORMATS, "--format")
-    if STATE["quiet"] and fmt == "table":
+    if STATE["quiet"] and fmt in ("table", "markdown"):
         for t in tabs:
-            t.subtitle, t.footer = [], []
+            t.title, t.subtitle, t.footer = "", [], []
     text = render.emit(tabs, fmt, doc)
     if text is not None:
         sys.stdout.write(text)

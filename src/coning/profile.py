@@ -102,7 +102,6 @@ class TableSpec:
     ranges: tuple[float, ...]
     units: str
     look_angle: float = 0.0
-    explicit_ranges: bool = False
 
 
 @dataclass(frozen=True)
@@ -374,8 +373,14 @@ def parse_profile(data: dict, source: str, origins: dict[str, str] | None = None
     mv = r.quantity(rf, "muzzle_velocity", "rifle.", "velocity", sign="positive")
     twist_v = None
     if "twist" in rf:
-        twist_v = r.quantity({"twist": _twist_text(rf["twist"])}, "twist", "rifle.", "length",
-                             sign="positive")
+        try:
+            twist_v = U.parse(_twist_text(rf["twist"]), "length")
+        except U.UnitError:
+            twist_v = r.quantity(rf, "twist", "rifle.", "length")  # reports the user's own text
+        else:
+            if not twist_v > 0:
+                r.problem("rifle.twist", f"must be positive, got {rf['twist']!r}")
+                twist_v = None
     td = rf.get("twist_direction")
     sign = None
     if td is not None:
@@ -402,12 +407,11 @@ def parse_profile(data: dict, source: str, origins: dict[str, str] | None = None
                       sight_height=sight, zero_range=zero, click=click, scope_unit=scope_unit.lower())
 
     at = data.get("atmosphere", {})
-    if "atmosphere" not in data:
-        defaults.append("atmosphere")
     air = _air(r, at if isinstance(at, dict) else {}, defaults)
 
     w = data.get("wind", {})
     w = w if isinstance(w, dict) else {}
+    defaults += [f"wind.{k}" for k in ("speed", "from") if k not in w]
     speed = r.quantity(w, "speed", "wind.", "velocity", sign="non-negative", default=0.0)
     direction = 0.0
     if "from" in w:
@@ -421,6 +425,7 @@ def parse_profile(data: dict, source: str, origins: dict[str, str] | None = None
 
     t = data.get("table", {})
     t = t if isinstance(t, dict) else {}
+    defaults += [f"table.{k}" for k in ("units", "look_angle") if k not in t]
     units = t.get("units", "imperial")
     if units not in U.SYSTEMS:
         r.problem("table.units", f'expected "imperial" or "metric", got {units!r}')
@@ -449,9 +454,7 @@ def _air(r: _Reader, at: dict, defaults: list[str]) -> Air | None:
         r.problem("atmosphere.temperature", "must be above absolute zero")
     pressure = r.quantity(at, "pressure", "atmosphere.", "pressure", sign="positive",
                           default=base.pressure)
-    for k in ("temperature", "pressure"):
-        if k not in at:
-            defaults.append(f"atmosphere.{k}")
+    defaults += [f"atmosphere.{k}" for k in ("temperature", "pressure", "humidity", "altitude") if k not in at]
     humidity = 0.0
     if "humidity" in at:
         h = at["humidity"]
@@ -490,7 +493,7 @@ def _table(r: _Reader, t: dict, units: str, defaults: list[str]) -> TableSpec | 
             if val < 0:
                 r.problem(f"table.ranges[{k}]", "must not be negative")
             out.append(val)
-        return TableSpec(tuple(sorted(set(out))), units, look or 0.0, True)
+        return TableSpec(tuple(sorted(set(out))), units, look or 0.0)
     d_start, d_stop, d_step = (U.parse(f"{v} {unit}", "length") for v in (100, 1000, 100))
     start = r.quantity(t, "start", "table.", "length", sign="non-negative", default=d_start)
     stop = r.quantity(t, "stop", "table.", "length", sign="positive", default=d_stop)
@@ -503,7 +506,7 @@ def _table(r: _Reader, t: dict, units: str, defaults: list[str]) -> TableSpec | 
     if stop < start:
         r.problem("table.stop", "must not be below table.start")
         return None
-    return TableSpec(range_list(start, stop, step), units, look or 0.0, bool(t))
+    return TableSpec(range_list(start, stop, step), units, look or 0.0)
 
 
 def range_list(start: float, stop: float, step: float) -> tuple[float, ...]:

@@ -94,7 +94,7 @@ def to_csv(tab: Tabular) -> str:
 
 
 def to_markdown(tab: Tabular) -> str:
-    out = [f"**{tab.title}**", ""]
+    out = [f"**{tab.title}**", ""] if tab.title else []
     out += [f"{s}  " for s in tab.subtitle]
     if tab.subtitle:
         out.append("")
@@ -118,7 +118,9 @@ def to_plain(tab: Tabular) -> str:
         parts = [v.rjust(w) if c.align == "right" else v.ljust(w) for v, w, c in zip(row, widths, tab.columns)]
         return "  ".join(parts).rstrip()
 
-    out = [tab.title] + tab.subtitle + [""] + [line(cells[0])]
+    head = [tab.title] if tab.title else []
+    head += tab.subtitle
+    out = head + ([""] if head else []) + [line(cells[0])]
     out.append("  ".join("-" * w for w in widths))
     out += [line(r) for r in cells[1:]]
     if tab.footer:
@@ -145,7 +147,8 @@ def print_rich(tabs: list[Tabular]) -> None:
             t.add_column(c.header, justify=c.align)
         for r in tab.rows:
             t.add_row(*[_text(r.get(c.key), c.digits) for c in tab.columns])
-        console.print(tab.title, style="bold", highlight=False, markup=False)
+        if tab.title:
+            console.print(tab.title, style="bold", highlight=False, markup=False)
         for s in tab.subtitle:
             console.print(s, highlight=False, markup=False)
         console.print(t)
