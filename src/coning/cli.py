@@ -120,8 +120,15 @@ def overrides_from(values: dict[str, Optional[str]], system: str) -> dict[str, t
         elif kind == "direction":
             value = raw
         else:
-            value = f"{raw} {default}" if _bare_number(raw) else raw
-            flag_quantity(raw.removeprefix("1:") if name == "twist" else raw, name, system)
+            text = raw.strip().removeprefix("1:") if name == "twist" else raw  # "1:10" is 10 per turn
+            value = f"{text} {default}" if _bare_number(text) else text
+            try:
+                flag_quantity(text, name, system)
+            except UsageProblem:
+                if name != "twist":
+                    raise
+                raise UsageProblem(f'{flag}: expected a length per turn such as "12 in" or "1:12", '
+                                   f"got {raw!r}") from None
         out[key] = (flag, value)
     return out
 
