@@ -73,20 +73,19 @@ def test_m118lr_yaw_of_repose(m118):
 
 
 def test_m118lr_drift_at_1000(m118):
-    """The paper's Eqs 66-69 claim 9.70 in against a 6-DoF's 9.54 in at 1000 yd.
+    """The paper's Eqs 66-69 claim 9.70 in against a 6-DoF's (PRODAS) 9.54 in at 1000 yd.
 
-    Integrated here with our f2(t), the adjusted-classic β_R gives about 3.6x the 6-DoF value
-    and McCoy's classic β_R (exactly 1/π of it) lands near it: the paper's summation does not
-    reproduce from its own Eq 66. Reported, not tuned.
+    Integrated here with our f2(t), the adjusted-classic β_R (Eq 66) gives about 3.6x the 6-DoF value;
+    the same integration with McCoy's full β_R = P G/M lands about 30 % high, and the firing-point ScF
+    about 16 % low. Our own 6-DoF (sixdof.py) gives 9.45 in. Reported, not tuned.
     """
     dr, _ = m118
     row = next(r for r in dr.rows if abs(r.range - 1000 * YARD) < 1e-9)
-    adjusted, classic = row.coning / INCH, row.coning_classic / INCH
-    assert classic == pytest.approx(adjusted / math.pi, rel=1e-9)
-    assert classic == pytest.approx(9.54, rel=0.25), f"classic-β_R SD {classic:.2f} in vs 6-DoF 9.54 in " \
-                                                     f"({classic / 9.54 - 1:+.1%})"
+    adjusted, mccoy = row.coning / INCH, row.coning_mccoy / INCH
     assert 2.5 < adjusted / 9.54 < 4.5, f"adjusted-β_R SD {adjusted:.2f} in is {adjusted / 9.54:.2f}x the " \
                                         f"6-DoF 9.54 in (paper claims 9.70)"
+    assert mccoy == pytest.approx(9.54, rel=0.35), f"McCoy-β_R SD {mccoy:.2f} in vs 6-DoF 9.54 in " \
+                                                   f"({mccoy / 9.54 - 1:+.1%})"
     scf_sd = row.scf / INCH
     assert scf_sd == pytest.approx(9.54, rel=0.25), f"firing-point ScF SD {scf_sd:.2f} in vs 9.54 " \
                                                     f"({scf_sd / 9.54 - 1:+.1%})"
@@ -100,7 +99,7 @@ def test_scf_of_the_integration_beyond_150_yd(m118):
 
 
 def test_drift_grows_with_range_and_goes_toward_the_twist(m118):
-    for method in ("scf", "coning", "coning_classic", "litz"):
+    for method in ("scf", "coning", "coning_mccoy", "litz"):
         vals = [getattr(r, method) for r in sorted(m118[0].rows, key=lambda r: r.range)]
         assert all(v > 0 for v in vals)
         assert vals == sorted(vals), method
@@ -118,4 +117,7 @@ def test_left_hand_twist_mirrors(paper):
 def test_classic_and_adjusted_formulas():
     assert drift.adjusted_yaw_of_repose(G, 20.0, 400.0) == pytest.approx(math.pi * drift.classic_yaw_of_repose(
         G, 20.0, 400.0))
+    # McCoy's full P G/M = Eq 55 x (1 + f2/f1)
+    assert drift.mccoy_yaw_of_repose(G, 100.0, 20.0, 400.0) == pytest.approx(
+        drift.classic_yaw_of_repose(G, 20.0, 400.0) * 1.2)
     assert drift.litz_drift(1.75, 1.0) / INCH == pytest.approx(1.25 * 2.95)

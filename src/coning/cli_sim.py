@@ -1,7 +1,161 @@
-"""Commands registered on the main app (filled in by its issue)."""
+"""``coning simulate``: the 6-DoF check of the coning theory (issue 8). Parses, calls
+``sixdof.validate``, renders with ``simview``; numpy, scipy and matplotlib load only when it runs."""
 
-from __future__ import annotations
+from typing import Annotated, Optional
+
+import typer
+
+DEFAULT_DURATION = "0.2 s"
+MAX_SAMPLE = 2e-3  # s: coarser output cannot resolve the nutation (~3 ms period)
+MIN_SAMPLE = 1e-5
+MAX_ATTITUDE = 0.1  # rad: the linear aerodynamics are for small yaw
+MAX_RATE = 1000.0  # rad/s
+PLOT_HINT = "pip install coning[plot]"
+
+
+def _quantity(text: str, dimension: str, bare_unit: str, flag: str) -> float:
+    from . import cli
+    from . import units as U
+
+    value = f"{text} {bare_unit}" if cli._bare_number(text) else text
+    try:
+        return U.parse(value, dimension)
+    except U.UnitError as exc:
+        raise cli.UsageProblem(f"{flag}: {exc}") from None
+
+
+def _rate(text: str, flag: str) -> float:
+    """An angular rate: ``5 deg/s``, ``0.1 rad/s``, or a bare number in rad/s."""
+    from . import cli
+
+    t = text.strip()
+    if cli._bare_number(t):
+        return float(t)
+    if not t.endswith("/s"):
+        raise cli.UsageProblem(f"{flag}: expected an angular rate such as '5 deg/s' or '0.1 rad/s', got {text!r}")
+    return _quantity(t[:-2], "angle", "rad", flag)
+
+
+def _zone(text: str, imperial: bool) -> tuple[float, float, float]:
+    """``RANGE:SPEED@FROM`` such as ``300yd:15mph@3oclock`` (bare numbers: yd and mph, or m and m/s)."""
+    from . import cli
+    from . import units as U
+
+    flag = "--wind-zone"
+    where, sep, rest = text.partition(":")
+    speed, sep2, direction = rest.partition("@")
+    if not sep or not sep2 or not where.strip() or not speed.strip() or not direction.strip():
+        raise cli.UsageProblem(f"{flag}: expected RANGE:SPEED@FROM such as 300yd:15mph@3oclock, got {text!r}")
+    x = _quantity(where.strip(), "length", "yd" if imperial else "m", flag)
+    w = _quantity(speed.strip(), "velocity", "mph" if imperial else "m/s", flag)
+    try:
+        d = U.parse_direction(direction.strip())
+    except U.UnitError as exc:
+        raise cli.UsageProblem(f"{flag}: {exc}") from None
+    if not x > 0 or w < 0:
+        raise cli.UsageProblem(f"{flag}: expected a positive range and a speed of 0 or more, got {text!r}")
+    return x, w, d
+
+
+def _bounded(value: float, low: float, high: float, flag: str, shown: str) -> float:
+    from . import cli
+
+    if not low <= value <= high:
+        raise cli.UsageProblem(f"{flag}: expected {shown}, got {value:g}")
+    return value
 
 
 def register(app, profile_app) -> None:
-    """Add this module's commands to the Typer apps."""
+    """Add ``simulate`` to the main app."""
+    from . import cli
+
+    @app.command("simulate")
+    @cli.with_shot_options
+    def simulate_cmd(
+        profile: cli.ProfileArg = None,
+        duration: Annotated[Optional[str], typer.Option(
+            "--duration", "-d", help="Flight time to simulate (bare number: s; default 0.2 s, at most 4 s).")] = None,
+        to_range: Annotated[Optional[str], typer.Option(
+            "--to-range", help="Simulate until the bullet reaches this range instead (bare number: yd / m).")] = None,
+        sample: Annotated[str, typer.Option(
+            "--sample", help="Output interval (bare number: ms; the paper's 0.2 ms by default).")] = "0.2",
+        initial_pitch: Annotated[Optional[str], typer.Option(
+            "--initial-pitch", help="Spin axis above the bore at launch (bare number: mrad).")] = None,
+        initial_yaw: Annotated[Optional[str], typer.Option(
+            "--initial-yaw", help="Spin axis right of the bore at launch (bare number: mrad).")] = None,
+        initial_pitch_rate: Annotated[Optional[str], typer.Option(
+            "--initial-pitch-rate", help="Nose-up rate at launch ('5 deg/s'; bare number: rad/s).")] = None,
+        initial_yaw_rate: Annotated[Optional[str], typer.Option(
+            "--initial-yaw-rate", help="Nose-right rate at launch ('5 deg/s'; bare number: rad/s).")] = None,
+        csv_file: Annotated[Optional[str], typer.Option(
+            "--csv", help="Also write the time series (CG, velocity, spin axis, yaw, spin) to this CSV file.")] = None,
+        plot_file: Annotated[Optional[str], typer.Option(
+            "--plot", help=f"Also draw the wind-axes plot and the CG orbit to this PNG ({PLOT_HINT}).")] = None,
+        wind_zone: Annotated[Optional[list[str]], typer.Option(
+            "--wind-zone", help="Ranged wind: from RANGE on, SPEED from FROM, as 300yd:15mph@3oclock (repeatable; "
+                                "--wind blows before the first).")] = None,
+        force: Annotated[bool, typer.Option("--force", help="Replace existing --csv / --plot files.")] = False,
+        units: cli.UnitsOpt = None,
+        fmt: cli.FormatOpt = "table",
+        overrides: dict = None,
+    ):
+        """6-DoF simulation of the shot, measured beside the analytic theory: f1 and f2, first maximum
+        yaw, the crosswind jump (coning theory, McCoy, Litz), the CG coning orbit (phase, Eq 13 apex
+        distance), yaw of repose and spin drift.
+
+        Example: coning simulate --wind 10 --wind-from 9oclock --duration 0.2s --plot coning.png
+        """
+        from . import files
+        from . import render
+
+        if duration is not None and to_range is not None:
+            raise cli.UsageProblem("--duration and --to-range: give one or the other")
+        cli._check_choice(fmt, render.FORMATS, "--format")
+        if units is not None:
+            cli._check_choice(units, ("imperial", "metric"), "--units")
+        dur = _quantity(duration or DEFAULT_DURATION, "time", "s", "--duration") if to_range is None else None
+        if dur is not None:
+            _bounded(dur, 1e-9, 4.0, "--duration", "a time above 0 and at most 4 s")
+        step_out = _bounded(_quantity(sample, "time", "ms", "--sample"), MIN_SAMPLE, MAX_SAMPLE, "--sample",
+                            "0.01 to 2 ms")
+        pitch = _quantity(initial_pitch, "angle", "mrad", "--initial-pitch") if initial_pitch else 0.0
+        yaw = _quantity(initial_yaw, "angle", "mrad", "--initial-yaw") if initial_yaw else 0.0
+        for value, flag in ((pitch, "--initial-pitch"), (yaw, "--initial-yaw")):
+            _bounded(abs(value), 0.0, MAX_ATTITUDE, flag, "at most 100 mrad (small yaw)")
+        pitch_rate = _rate(initial_pitch_rate, "--initial-pitch-rate") if initial_pitch_rate else 0.0
+        yaw_rate = _rate(initial_yaw_rate, "--initial-yaw-rate") if initial_yaw_rate else 0.0
+        for value, flag in ((pitch_rate, "--initial-pitch-rate"), (yaw_rate, "--initial-yaw-rate")):
+            _bounded(abs(value), 0.0, MAX_RATE, flag, f"at most {MAX_RATE:g} rad/s")
+        if csv_file:
+            files.check_writable(csv_file, force=force, flag="--csv")
+        if plot_file:
+            files.check_writable(plot_file, force=force, flag="--plot")
+            try:
+                import matplotlib  # noqa: F401  (only to fail before a long run)
+            except ImportError:
+                raise cli.UsageProblem(f"--plot needs matplotlib: {PLOT_HINT}") from None
+
+        prof, out = cli._load(profile, overrides, units)
+        reach = None
+        if to_range is not None:
+            reach = _quantity(to_range, "length", "yd" if out.imperial else "m", "--to-range")
+            _bounded(reach, 1e-6, float("inf"), "--to-range", "a positive range")
+        zones = tuple(_zone(z, out.imperial) for z in wind_zone or ())
+        if len({x for x, _, _ in zones}) < len(zones):
+            raise cli.UsageProblem("--wind-zone: two zones start at the same range")
+
+        from . import simview, sixdof
+
+        result = sixdof.validate(prof, duration=dur, to_range=reach, sample=step_out, attitude=complex(pitch, yaw),
+                                 rate=complex(pitch_rate, yaw_rate), wind_zones=zones)
+        tabs, doc = simview.report(result, out)
+        if csv_file:
+            text = render.to_csv(simview.series(result, out))
+            files.write_text(csv_file, text, force=force, flag="--csv")
+            tabs[0].footer.append(f"time series written to {csv_file}")
+            doc["csv"] = str(csv_file)
+        if plot_file:
+            files.write_atomic(plot_file, lambda fh: simview.draw(result, out, fh), force=force, flag="--plot")
+            tabs[0].footer.append(f"plot written to {plot_file}")
+            doc["plot"] = str(plot_file)
+        cli._emit(tabs, fmt, doc)

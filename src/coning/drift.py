@@ -23,8 +23,17 @@ BC_UNIT = 0.45359237 / INCH**2
 
 
 def classic_yaw_of_repose(g: float, f2: float, velocity: float) -> float:
-    """McCoy MEB Eq 10.83 (paper Eqs 49-55): ``β_R = P G/M = g/(ω2 V)``, ω2 = 2π f2."""
+    """Paper Eq 55: ``β_R = P G/M`` reduced to ``g/(ω2 V)``, ω2 = 2π f2. The reduction uses the paper's
+    Eq 52/54 (its Eq 22 approximation) and drops McCoy's 1/ω1 term: see ``mccoy_yaw_of_repose``."""
     return g / (2.0 * math.pi * f2 * velocity)
+
+
+def mccoy_yaw_of_repose(g: float, f1: float, f2: float, velocity: float) -> float:
+    """McCoy MEB Eq 10.83 in full (paper Eq 49): ``β_R = P G/M`` with ``P = (Ix/Iy) p d/V``,
+    ``G = g d/V^2``, ``M = ky^-2 CMα*``; since ``ω1 + ω2 = (Ix/Iy) p`` and ``ω1 ω2 = q S d CMα/Iy``
+    (THEORY.md §3), ``β_R = g (ω1 + ω2)/(ω1 ω2 V) = (g/V)(1/ω1 + 1/ω2)`` — paper Eq 55 times
+    ``1 + f2/f1``. The 6-DoF simulation (sixdof.py) measures this one."""
+    return g / velocity * (1.0 / (2.0 * math.pi * f1) + 1.0 / (2.0 * math.pi * f2))
 
 
 def adjusted_yaw_of_repose(g: float, f2: float, velocity: float) -> float:
@@ -90,7 +99,8 @@ class ConingSample:
     yaw_of_repose_classic: float
     lateral_velocity: float
     drift: float  # m, magnitude (toward the twist)
-    drift_classic: float  # m, the same integration with McCoy's classic β_R
+    yaw_of_repose_mccoy: float  # McCoy's full P G/M, rad
+    drift_mccoy: float  # m, the same integration with McCoy's full P G/M
 
 
 def coning_integration(times, velocities, machs, densities, model: _aero.AeroModel, spin0: float,
@@ -99,7 +109,8 @@ def coning_integration(times, velocities, machs, densities, model: _aero.AeroMod
     spin p(t) from the spin-damping moment (``stability.spin_history``);
     Sg(t) by linear theory with CMα(M) (times ``sg_scale`` when a measured muzzle Sg was given);
     f2(t) = (Ix/Iy) p/(R+1); β_R(t) = g/(2 f2 V) (Eq 66); lateral acceleration
-    q S CLα β_R/m (Eq 67), integrated to V_R (Eq 68) and SD (Eq 69) by the trapezoid rule."""
+    q S CLα β_R/m (Eq 67), integrated to V_R (Eq 68) and SD (Eq 69) by the trapezoid rule; and the same
+    integration with McCoy's full β_R = P G/M (``drift_mccoy``) for comparison."""
     b = model.bullet
     area = math.pi * b.diameter**2 / 4.0
     spins = spin_history(times, velocities, machs, densities, model, spin0)
@@ -109,17 +120,19 @@ def coning_integration(times, velocities, machs, densities, model: _aero.AeroMod
     for t, v, m, rho, p in zip(times, velocities, machs, densities, spins):
         c = model.at(m)
         sg = _aero.linear_sg(c.ix, c.iy, p, rho, area, b.diameter, v, c.cm_alpha) * sg_scale
-        f2 = c.ix / c.iy * p / (stability_ratio(sg) + 1.0)
+        ratio = stability_ratio(sg)
+        f2 = c.ix / c.iy * p / (ratio + 1.0)
         beta = adjusted_yaw_of_repose(g, f2, v)
-        beta_c = classic_yaw_of_repose(g, f2, v)
+        beta_c = mccoy_yaw_of_repose(g, ratio * f2, f2, v)
         lift_per_rad = 0.5 * rho * v * v * area * c.cl_alpha / b.mass
         acc, acc_c = lift_per_rad * beta, lift_per_rad * beta_c
         if prev is not None:
             dt = t - prev[0]
             vr, sd = _trapezoid_twice(vr, sd, prev[1], acc, dt)
             vr_c, sd_c = _trapezoid_twice(vr_c, sd_c, prev[2], acc_c, dt)
-        out.append(ConingSample(time=t, spin=p, sg=sg, f2=f2, yaw_of_repose=beta, yaw_of_repose_classic=beta_c,
-                                lateral_velocity=vr, drift=sd, drift_classic=sd_c))
+        out.append(ConingSample(time=t, spin=p, sg=sg, f2=f2, yaw_of_repose=beta,
+                                yaw_of_repose_classic=classic_yaw_of_repose(g, f2, v), yaw_of_repose_mccoy=beta_c,
+                                lateral_velocity=vr, drift=sd, drift_mccoy=sd_c))
         prev = (t, acc, acc_c)
     return out
 

@@ -161,11 +161,12 @@ class DriftRow:
     velocity: float
     scf: float | None  # firing-point SD (signed, right positive)
     coning: float | None  # coning-integration SD (signed)
-    coning_classic: float | None  # the same with McCoy's classic β_R (signed)
+    coning_mccoy: float | None  # the same integration with McCoy's full β_R = P G/M (signed)
     litz: float
     scf_local: float | None  # coning SD / |drop from bore|
     yaw_of_repose: float | None  # adjusted classic at this point, rad
-    yaw_of_repose_classic: float | None
+    yaw_of_repose_classic: float | None  # paper Eq 55
+    yaw_of_repose_mccoy: float | None  # McCoy MEB Eq 10.83 in full
     f2: float | None
     spin: float | None
 
@@ -252,11 +253,12 @@ def drift(profile: Profile, ranges, *, sg: float | None = None, stab: _stab.Stab
         con_sd = sign * s.drift if s else None
         out.append(DriftRow(
             range=row.range, time=row.time, drop_bore=row.drop_bore, velocity=row.velocity, scf=scf_sd,
-            coning=con_sd, coning_classic=sign * s.drift_classic if s else None,
+            coning=con_sd, coning_mccoy=sign * s.drift_mccoy if s else None,
             litz=sign * _drift.litz_drift(st.sg, row.time),
             scf_local=(s.drift / abs(row.drop_bore)) if s and abs(row.drop_bore) > 1e-6 else None,
             yaw_of_repose=s.yaw_of_repose if s else None,
             yaw_of_repose_classic=s.yaw_of_repose_classic if s else None,
+            yaw_of_repose_mccoy=s.yaw_of_repose_mccoy if s else None,
             f2=s.f2 if s else None, spin=s.spin if s else None))
     return DriftResult(firing_point=fp, firing_point_note=fp_note, coning_note=coning_note, transonic=transonic,
                        coefficient_sources=dict(st.sources),

@@ -423,16 +423,17 @@ def drift(dr, profile, out: Out, methods: list[str]) -> tuple[list[Tabular], dic
         cols += [Column(out.key("drop", key), f"{labels[m]} {d_unit}", 2),
                  Column(f"{key}_moa", f"{labels[m]} MOA", 2), Column(f"{key}_mil", f"{labels[m]} mil", 3)]
     if "coning" in methods:
-        cols.append(Column(out.key("drop", "spin_drift_classic"), f"classic β_R {d_unit}", 2))
+        cols.append(Column(out.key("drop", "spin_drift_mccoy"), f"McCoy β_R {d_unit}", 2))
     cols += [Column("scf_local", "SD/drop", 4), Column("yaw_of_repose_mrad", "β_R mrad", 4),
-             Column("yaw_of_repose_classic_mrad", "classic β_R mrad", 4), Column("f2_hz", "f2 Hz", 2)]
+             Column("yaw_of_repose_mccoy_mrad", "McCoy β_R mrad", 4), Column("f2_hz", "f2 Hz", 2)]
     rows = []
     for r in dr.rows:
         row = {out.key("range", "range"): out("range", r.range), "time_s": r.time,
                out.key("drop", "drop_bore"): out("drop", r.drop_bore),
                "scf_local": r.scf_local, "yaw_of_repose_mrad": r.yaw_of_repose * 1e3 if r.yaw_of_repose else None,
                "yaw_of_repose_classic_mrad": r.yaw_of_repose_classic * 1e3 if r.yaw_of_repose_classic else None,
-               out.key("drop", "spin_drift_classic"): out("drop", r.coning_classic),
+               "yaw_of_repose_mccoy_mrad": r.yaw_of_repose_mccoy * 1e3 if r.yaw_of_repose_mccoy else None,
+               out.key("drop", "spin_drift_mccoy"): out("drop", r.coning_mccoy),
                "f2_hz": r.f2, "spin_rps": r.spin}
         for m in ("scf", "coning", "litz"):
             key = {"scf": "spin_drift", "coning": "spin_drift_coning", "litz": "spin_drift_litz"}[m]
@@ -448,7 +449,7 @@ def drift(dr, profile, out: Out, methods: list[str]) -> tuple[list[Tabular], dic
             f"{out('range', dr.transonic.range):.1f} {out.unit('range')}" if fp else
             f"firing-point ScF: not available ({dr.firing_point_note})",
             f"coning integration: {dr.coning_note}; SD/drop shows the paper's 'nearly constant beyond 150 yd'",
-            "classic β_R: the same integration with McCoy's β_R = P·G/M = g/(2π f2 V), 1/π of Eq 66",
+            "McCoy β_R: the same integration with McCoy's full β_R = P·G/M = (g/V)(1/ω1 + 1/ω2) (MEB Eq 10.83)",
             f"Litz: 1.25 (Sg + 1.2) TOF^1.83 with Sg {dr.sg:.3f} ({dr.sources.get('sg')})"]
     tabs = [Tabular(title=f"Spin drift: {profile.bullet.name}", columns=cols, rows=rows, footer=foot)]
     if fp:
