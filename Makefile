@@ -22,6 +22,7 @@ test: $(STAMP)
 	$(BIN)/python -m pytest -q
 
 bench: $(STAMP)
+	$(BIN)/python -m pip install --quiet -e '.[bench]' || echo "make bench: could not install the peers (the bench extra); benchmarking coning alone"
 	$(BIN)/python bench/run.py
 
 clean:

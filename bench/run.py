@@ -1,0 +1,388 @@
+"""``make bench``: coning side by side with py-ballisticcalc and ballistics-engine, in one process.
+
+Same shot for everyone (bench/peers.py): zero at 100 yd and rows every 100 yd to 1000 yd.
+Measures
+- single shot (zero + table): median µs per solver and engine, timed round-robin so a busy
+  machine slows every solver alike;
+- batch: per-shot µs for 10,000 shots (coning's vectorised batch solver, each peer's fastest
+  engine in a loop);
+- the CLI end to end: median ms over 20 runs, beside ``python -c pass`` and
+  ``python -c "import numpy, typer, rich"``;
+- the drop, windage and velocity of each solver at 1000 yd, beside THEORY.md §2;
+then prints a table and writes bench/results.json (atomically). A peer that cannot be installed
+or called is reported and skipped.
+
+Usage: python bench/run.py [--rounds N] [--batch-shots N] [--cli-runs N] [--out FILE]
+"""
+
+from __future__ import annotations
+
+import argparse
+import atexit
+import json
+import os
+import platform
+import shutil
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from datetime import datetime, timezone
+from importlib import metadata
+from pathlib import Path
+
+import peers
+
+HERE = Path(__file__).resolve().parent
+BIN = Path(sys.executable).parent
+CONING = [str(BIN / "coning")] if (BIN / "coning").exists() else [sys.executable, "-m", "coning.cli"]
+
+TARGETS = {"single_ratio": 1.0, "batch_us": 10.0, "batch_vs_peer": 20.0, "cli_table_ms": 200.0,
+           "cli_jump_ms": 150.0}
+
+
+def machine() -> dict:
+    model = ""
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                model = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    versions = {}
+    for dist in ("coning", "numpy", "py-ballisticcalc", "py-ballisticcalc.exts", "ballistics-engine"):
+        try:
+            versions[dist] = metadata.version(dist)
+        except metadata.PackageNotFoundError:
+            versions[dist] = None
+    return {"nproc": os.cpu_count(), "cpu": model or platform.processor(), "python": platform.python_version(),
+            "platform": platform.platform(), "versions": versions, "load_average_start": list(os.getloadavg())}
+
+
+# --- single shot -------------------------------------------------------------------------------
+
+def time_round_robin(solvers: dict, rounds: int, arg) -> dict[str, list[float]]:
+    samples = {name: [] for name in solvers}
+    for _ in range(rounds):
+        for name, run in solvers.items():
+            t0 = time.perf_counter()
+            run(arg)
+            samples[name].append(time.perf_counter() - t0)
+    return samples
+
+
+def single_shot(solvers: dict, rounds: int, problems: list[str]) -> tuple[dict, dict]:
+    """Median µs of each working solver, and its rows for the nominal shot."""
+    working, rows = {}, {}
+    for name, run in solvers.items():
+        try:
+            for _ in range(3):  # warm-up: imports, caches, JIT-free but lazy tables
+                rows[name] = run(peers.MV_FPS)
+            if len(rows[name]) != len(peers.RANGES_YD):
+                raise peers.PeerMissing(f"returned {len(rows[name])} rows, expected {len(peers.RANGES_YD)}")
+            working[name] = run
+        except Exception as exc:
+            problems.append(f"{name}: cannot be called ({type(exc).__name__}: {exc})")
+            rows.pop(name, None)
+    slow = {n: r for n, r in working.items() if n.endswith(peers.PYBC_PYTHON_ENGINE)}
+    fast = {n: r for n, r in working.items() if n not in slow}
+    samples = time_round_robin(fast, rounds, peers.MV_FPS)
+    samples.update(time_round_robin(slow, max(5, rounds // 20), peers.MV_FPS))  # pure Python: 30 ms a call
+    return {n: {"median_us": statistics.median(s) * 1e6, "runs": len(s),
+                "compiled": not n.endswith(peers.PYBC_PYTHON_ENGINE) and n != "coning"}
+            for n, s in samples.items()}, rows
+
+
+# --- batch -------------------------------------------------------------------------------------
+
+def batch(shots: int, fastest_peers: dict, repeats: int = 5) -> dict:
+    import numpy as np
+
+    mvs = np.random.default_rng(0).normal(peers.MV_FPS, 10.0, shots)
+    peers.coning_batch(mvs[:100])  # warm-up
+    times = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        drop, wind, vel = peers.coning_batch(mvs)
+        times.append(time.perf_counter() - t0)
+    out = {"shots": shots, "coning_us_per_shot": statistics.median(times) / shots * 1e6,
+           "coning_runs": repeats, "peers_looping_us_per_shot": {}}
+    for name, run in fastest_peers.items():
+        t0 = time.perf_counter()
+        for mv in mvs:
+            run(float(mv))
+        out["peers_looping_us_per_shot"][name] = (time.perf_counter() - t0) / shots * 1e6
+    return out
+
+
+# --- the command line --------------------------------------------------------------------------
+
+CLI_COMMANDS = {
+    "coning table --format json": CONING + ["table", "--format", "json"],
+    "coning jump --wind 10": CONING + ["jump", "--wind", "10"],
+    "python -c pass": [sys.executable, "-c", "pass"],
+    'python -c "import numpy, typer, rich"': [sys.executable, "-c", "import numpy, typer, rich"],
+}
+
+
+def _scratch(prefix: str) -> str:
+    path = tempfile.mkdtemp(prefix=prefix)
+    atexit.register(shutil.rmtree, path, ignore_errors=True)
+    return path
+
+
+def cli_environments() -> dict[str, dict]:
+    """"warm": bytecode cached, as after a normal pip install (here in a private PYTHONPYCACHEPREFIX, so
+    nothing is written into the source tree). "as run here": this shell's environment, when it forbids
+    bytecode files (PYTHONDONTWRITEBYTECODE, as in this sandbox: coning's modules compile at every start)."""
+    base = dict(os.environ, XDG_CONFIG_HOME=_scratch("coning-bench-config-"))
+    warm = {k: v for k, v in base.items() if k != "PYTHONDONTWRITEBYTECODE"}
+    warm["PYTHONPYCACHEPREFIX"] = _scratch("coning-bench-pyc-")
+    envs = {"warm": warm}
+    if os.environ.get("PYTHONDONTWRITEBYTECODE"):
+        envs["as run here"] = base
+    return envs
+
+
+def cli(runs: int) -> dict:
+    envs = cli_environments()
+    samples = {(mode, k): [] for mode in envs for k in CLI_COMMANDS}
+    problems = {}
+    for mode, env in envs.items():
+        for label, cmd in CLI_COMMANDS.items():  # warm the disk cache and the bytecode cache
+            for _ in range(2):
+                p = subprocess.run(cmd, capture_output=True, env=env)
+                if p.returncode != 0:
+                    problems[label] = p.stderr.decode(errors="replace").strip()[-300:]
+    for _ in range(runs):
+        for (mode, label) in samples:
+            t0 = time.perf_counter()
+            subprocess.run(CLI_COMMANDS[label], capture_output=True, env=envs[mode])
+            samples[(mode, label)].append(time.perf_counter() - t0)
+    out = {}
+    for label in CLI_COMMANDS:
+        out[label] = {mode: statistics.median(samples[(mode, label)]) * 1e3 for mode in envs}
+        out[label]["median_ms"] = out[label]["warm"]
+        out[label]["runs"] = runs
+        if label in problems:
+            out[label]["error"] = problems[label]
+    return out
+
+
+_PHASES = """
+import contextlib, io, sys, time
+t0 = time.perf_counter()
+import typer
+t1 = time.perf_counter()
+from coning import cli
+t2 = time.perf_counter()
+typer.main.get_command(cli.app)
+t3 = time.perf_counter()
+with contextlib.redirect_stdout(io.StringIO()):
+    cli.main(sys.argv[1:])
+t4 = time.perf_counter()
+print((t1 - t0) * 1e3, (t2 - t1) * 1e3, (t3 - t2) * 1e3, (t4 - t3) * 1e3)
+"""
+
+
+def startup_phases(env: dict, runs: int = 7) -> dict:
+    """In-process split of one CLI run (warm): import typer; import coning.cli (every command module);
+    typer building the click command tree (timed once here; ``cli.main`` builds it again); the rest
+    of ``cli.main``: the command's own imports and its work."""
+    out = {}
+    for label, args in (("table --format json", ["table", "--format", "json"]),
+                        ("jump --wind 10", ["jump", "--wind", "10"])):
+        rows = []
+        for _ in range(runs):
+            p = subprocess.run([sys.executable, "-c", _PHASES, *args], capture_output=True, text=True, env=env)
+            if p.returncode == 0:
+                rows.append([float(v) for v in p.stdout.split()[-4:]])
+        if rows:
+            typer_ms, cli_ms, tree_ms, main_ms = (statistics.median(col) for col in zip(*rows))
+            out[label] = {"import_typer_ms": typer_ms, "import_coning_cli_ms": cli_ms, "typer_get_command_ms": tree_ms,
+                          "command_ms": max(main_ms - tree_ms, 0.0)}
+    return out
+
+
+def import_costs(env: dict, top: int = 14) -> list[dict]:
+    """Self import time by module (coning's) or top-level package (others') for ``coning jump --wind 10``
+    (python -X importtime), bytecode cached."""
+    cmd = [sys.executable, "-X", "importtime", "-m", "coning.cli", "jump", "--wind", "10"]
+    runs = []
+    for _ in range(5):
+        p = subprocess.run(cmd, capture_output=True, text=True, env=env)
+        by_package: dict[str, int] = {}
+        for line in p.stderr.splitlines():
+            if not line.startswith("import time:") or "|" not in line:
+                continue
+            parts = line[len("import time:"):].split("|")
+            try:
+                self_us = int(parts[0])
+            except ValueError:
+                continue
+            name = parts[2].strip()
+            key = name if name.startswith("coning") else name.split(".")[0]
+            by_package[key] = by_package.get(key, 0) + self_us
+        runs.append(by_package)
+    keys = set().union(*runs)
+    med = {k: statistics.median(r.get(k, 0) for r in runs) for k in keys}
+    ranked = sorted(med.items(), key=lambda kv: -kv[1])[:top]
+    return [{"module": k, "self_ms": v / 1e3} for k, v in ranked]
+
+
+# --- report ------------------------------------------------------------------------------------
+
+def at_1000(rows) -> dict:
+    r = next(r for r in rows if abs(r[0] - 1000) < 0.5)
+    return {"drop_in": r[1], "windage_in": r[2], "velocity_fps": r[3]}
+
+
+def evaluate(single: dict, batch_res: dict | None, cli_res: dict) -> list[dict]:
+    ours = single["coning"]["median_us"]
+    compiled = {n: v["median_us"] for n, v in single.items() if v["compiled"]}
+    targets = []
+    if compiled:
+        best_name = min(compiled, key=compiled.get)
+        targets.append({"target": "single shot no slower than the fastest compiled peer engine",
+                        "measured": f"coning {ours:.0f} µs vs {best_name} {compiled[best_name]:.0f} µs "
+                                    f"(coning/peer = {ours / compiled[best_name]:.2f})",
+                        "pass": ours <= compiled[best_name] * TARGETS["single_ratio"]})
+    if batch_res:
+        b = batch_res["coning_us_per_shot"]
+        targets.append({"target": f"batch under {TARGETS['batch_us']:.0f} µs per shot for "
+                                  f"{batch_res['shots']:,} shots",
+                        "measured": f"{b:.2f} µs", "pass": b < TARGETS["batch_us"]})
+        if compiled:
+            best = min(compiled.values())
+            targets.append({"target": "batch at least 20x the best peer's single-shot rate",
+                            "measured": f"{best / b:.0f}x ({best:.0f} µs / {b:.2f} µs)",
+                            "pass": best / b >= TARGETS["batch_vs_peer"]})
+    t = cli_res["coning table --format json"]["median_ms"]
+    j = cli_res["coning jump --wind 10"]["median_ms"]
+    targets.append({"target": "coning table --format json under 200 ms", "measured": f"{t:.0f} ms",
+                    "pass": t < TARGETS["cli_table_ms"]})
+    targets.append({"target": "coning jump --wind 10 under 150 ms", "measured": f"{j:.0f} ms",
+                    "pass": j < TARGETS["cli_jump_ms"]})
+    return targets
+
+
+def print_report(res: dict) -> None:
+    m = res["machine"]
+    print(f"coning benchmark, {res['when']}: {m['nproc']} x {m['cpu']}, Python {m['python']}, "
+          f"numpy {m['versions']['numpy']}")
+    v = m["versions"]
+    print(f"peers: py-ballisticcalc {v['py-ballisticcalc']} (exts {v['py-ballisticcalc.exts']}), "
+          f"ballistics-engine {v['ballistics-engine']}; load average at start "
+          f"{m['load_average_start'][0]:.2f}, at end {m['load_average_end'][0]:.2f}")
+    print("\nsingle shot, zero + table to 1000 yd (median µs; peer/coning > 1: coning is faster)")
+    ours = res["single_shot"]["coning"]["median_us"]
+    print(f"  {'solver':38} {'µs':>9} {'peer/coning':>12}")
+    for name, v in sorted(res["single_shot"].items(), key=lambda kv: kv[1]["median_us"]):
+        tag = "" if v["compiled"] or name == "coning" else " (pure Python)"
+        print(f"  {name + tag:38} {v['median_us']:9.0f} {v['median_us'] / ours:12.2f}")
+    b = res.get("batch")
+    if b:
+        print(f"\nbatch, {b['shots']:,} shots, zero + table each (µs per shot)")
+        print(f"  {'coning batch (numpy)':38} {b['coning_us_per_shot']:9.2f}")
+        for name, us in b["peers_looping_us_per_shot"].items():
+            print(f"  {name + ' (loop)':38} {us:9.1f} {us / b['coning_us_per_shot']:11.0f}x")
+    modes = [m for m in ("warm", "as run here") if m in next(iter(res["cli"].values()))]
+    print("\ncommand line, end to end (median ms; warm = bytecode cached, as after pip install"
+          + ("; as run here = PYTHONDONTWRITEBYTECODE=1, coning compiled at every start" if len(modes) > 1 else "")
+          + ")")
+    print(f"  {'command':38}" + "".join(f" {m:>12}" for m in modes))
+    for label, v in res["cli"].items():
+        print(f"  {label:38}" + "".join(f" {v[m]:12.1f}" for m in modes)
+              + (f"  ERROR {v['error']}" if "error" in v else ""))
+    for label, ph in res.get("startup_phases", {}).items():
+        print(f"  split of coning {label} (warm, in-process): import typer {ph['import_typer_ms']:.1f}, "
+              f"import coning.cli {ph['import_coning_cli_ms']:.1f}, typer builds the command tree "
+              f"{ph['typer_get_command_ms']:.1f}, the command's imports and work {ph['command_ms']:.1f} ms")
+    print("\nat 1000 yd (THEORY.md §2: drop 445.66 in, windage 123.62 in, 1048.7 ft/s)")
+    print(f"  {'solver':38} {'drop in':>9} {'wind in':>9} {'v ft/s':>9}")
+    for name, a in res["accuracy_1000yd"].items():
+        print(f"  {name:38} {a['drop_in']:9.2f} {a['windage_in']:9.2f} {a['velocity_fps']:9.1f}")
+    print("\ntargets")
+    for t in res["targets"]:
+        print(f"  [{'pass' if t['pass'] else 'MISS'}] {t['target']}: {t['measured']}")
+    if res["problems"]:
+        print("\npeers not measured")
+        for p in res["problems"]:
+            print(f"  {p}")
+    if res.get("startup_imports"):
+        print("\nstart-up imports of coning jump --wind 10 (python -X importtime, warm, median self ms)")
+        print("  " + ", ".join(f"{i['module']} {i['self_ms']:.1f}" for i in res["startup_imports"]))
+
+
+def write_atomic(path: Path, text: str) -> None:
+    tmp = path.with_name(path.name + ".tmp")  # ignored by git (.gitignore)
+    try:
+        with open(tmp, "w", encoding="utf-8") as fh:
+            fh.write(text)
+            fh.flush()
+            os.fsync(fh.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--rounds", type=int, default=200, help="round-robin rounds for the single-shot medians")
+    ap.add_argument("--batch-shots", type=int, default=10_000)
+    ap.add_argument("--cli-runs", type=int, default=20)
+    ap.add_argument("--out", type=Path, default=HERE / "results.json")
+    args = ap.parse_args(argv)
+
+    problems: list[str] = []
+    solvers = dict(peers.setup_coning())
+    for setup in (peers.setup_py_ballisticcalc, peers.setup_ballistics_engine):
+        try:
+            solvers.update(setup())
+        except peers.PeerMissing as exc:
+            problems.append(f"{exc} (pip install -e '.[bench]')")
+    res = {"when": datetime.now(timezone.utc).strftime("%Y-%m-%d %H:%M UTC"), "machine": machine(),
+           "shot": {"bullet": ".308 168 gr G7 0.223, 1.215 in", "mv_fps": peers.MV_FPS, "zero_yd": peers.ZERO_YD,
+                    "sight_height_in": peers.SIGHT_IN, "wind": "10 mph full value from the left",
+                    "atmosphere": "ICAO sea level, 0 % RH", "rows_yd": list(peers.RANGES_YD)}}
+    single, rows = single_shot(solvers, args.rounds, problems)
+    res["single_shot"] = single
+
+    fastest = {}
+    for peer in ("py-ballisticcalc", "ballistics-engine"):
+        compiled = {n: v["median_us"] for n, v in single.items() if n.startswith(peer) and v["compiled"]}
+        if compiled:
+            best = min(compiled, key=compiled.get)
+            fastest[best] = solvers[best]
+    res["single_shot_fastest_peer_engines"] = list(fastest)
+    res["batch"] = batch(args.batch_shots, fastest)
+
+    drop, wind, vel = peers.coning_batch([peers.MV_FPS])
+    acc = {"coning": at_1000(rows["coning"]),
+           "coning batch": {"drop_in": float(drop[0, -1]), "windage_in": float(wind[0, -1]),
+                            "velocity_fps": float(vel[0, -1])}}
+    acc.update({n: at_1000(r) for n, r in rows.items() if n != "coning"})
+    res["accuracy_1000yd"] = acc
+    res["reference_1000yd"] = peers.REFERENCE_1000
+
+    res["cli"] = cli(args.cli_runs)
+    warm = cli_environments()["warm"]
+    for label, cmd in CLI_COMMANDS.items():  # fill this environment's bytecode cache
+        subprocess.run(cmd, capture_output=True, env=warm)
+    res["startup_phases"] = startup_phases(warm)
+    res["startup_imports"] = import_costs(warm)
+    res["targets"] = evaluate(single, res["batch"], res["cli"])
+    res["problems"] = problems
+    res["machine"]["load_average_end"] = list(os.getloadavg())
+    print_report(res)
+    write_atomic(args.out, json.dumps(res, indent=2, ensure_ascii=False) + "\n")
+    print(f"\nwrote {args.out}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,359 @@
+"""Batch point-mass solver: many shots at once over numpy arrays (THEORY.md §2).
+
+The physics is the single-shot solver's: ``trajectory.make_rates`` (the equations of
+motion, ``dv/dt = -(rho S CD(M)/2m)|u|u + g`` with the ICAO lapse) and
+``trajectory.rk4_step`` (x-stepped RK4), called here with numpy arrays of shot
+parameters and states instead of floats. Only the drag function differs in form
+(``drag_function``): the same piecewise-linear curve as ``drag.interpolator``, held
+constant beyond its ends, evaluated over arrays.
+
+Every shot may differ in muzzle velocity, form factor (BC), bore elevation, wind speed
+and direction, and atmosphere; mass, calibre, sight height, zero range, drag table,
+look angle and step come from one base ``trajectory.Shot``. Rows are taken on the
+same step grid as ``trajectory.solve`` (``trajectory._grid``), so each shot's result
+equals the single-shot solver's to rounding.
+
+A shot that cannot be zeroed or slows below ``min_velocity`` is not an error here (one
+bad shot must not lose a million good ones): its elevation is NaN and its rows are
+flagged in ``reached``; the caller decides what to report.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Sequence
+
+import numpy as np
+
+from . import trajectory as _traj
+from .atmosphere import Air, density, speed_of_sound
+
+ZERO_TOLERANCE = 1e-7  # m at the zero range, as trajectory.zero_elevation
+ZERO_ITERATIONS = 30
+
+
+@dataclass(frozen=True)
+class Shots:
+    """A batch of shots: ``base`` for what all share, per-shot values as arrays (or one float
+    when every shot has the same value, which saves array work in the inner loop)."""
+
+    base: _traj.Shot
+    size: int
+    muzzle_velocity: np.ndarray | float
+    form_factor: np.ndarray | float
+    wind_speed: np.ndarray | float
+    wind_from: np.ndarray | float
+    rho: np.ndarray | float  # air density at the firing point, kg/m^3
+    speed_of_sound: np.ndarray | float  # m/s
+    temperature: np.ndarray | float  # K
+
+    def take(self, index) -> Shots:
+        """The shots selected by a boolean mask or index array."""
+        sel = np.arange(self.size)[index]
+
+        def pick(v):
+            return v[sel] if isinstance(v, np.ndarray) else v
+
+        return Shots(self.base, int(sel.size), *(pick(getattr(self, f)) for f in _PER_SHOT))
+
+
+_PER_SHOT = ("muzzle_velocity", "form_factor", "wind_speed", "wind_from", "rho", "speed_of_sound", "temperature")
+
+
+def _compact(values, n: int, name: str) -> np.ndarray | float:
+    """A float when every shot shares the value, else a float64 array of length n."""
+    a = np.asarray(values, dtype=float)
+    if a.ndim == 0:
+        return float(a)
+    a = np.ravel(a)
+    if a.size != n:
+        raise ValueError(f"{name}: expected {n} values (one per shot), got {a.size}")
+    if a.size and np.all(a == a[0]):
+        return float(a[0])
+    return a
+
+
+def _size(n: int | None, values) -> int:
+    sizes = {np.size(v) for v in values if v is not None and np.ndim(v) > 0}
+    if n is not None:
+        sizes.add(n)
+    if len(sizes) > 1:
+        raise ValueError(f"per-shot arrays disagree in length: {sorted(sizes)}")
+    return sizes.pop() if sizes else 1
+
+
+def _air_arrays(air, n: int):
+    """(density, speed of sound, temperature) of one ``Air`` or one per shot."""
+    if isinstance(air, Air):
+        return density(air), speed_of_sound(air), air.temperature
+    airs = list(air)
+    if len(airs) != n:
+        raise ValueError(f"air: expected {n} atmospheres (one per shot), got {len(airs)}")
+    cache: dict[Air, tuple[float, float, float]] = {}
+    for a in airs:  # atmospheres repeat in sweeps: compute each distinct one once
+        if a not in cache:
+            cache[a] = (density(a), speed_of_sound(a), a.temperature)
+    cols = np.array([cache[a] for a in airs], dtype=float).reshape(n, 3)
+    return tuple(_compact(cols[:, k], n, "air") for k in range(3))
+
+
+def shots(base: _traj.Shot, n: int | None = None, *, muzzle_velocity=None, form_factor=None, wind_speed=None,
+          wind_from=None, air: Air | Sequence[Air] | None = None) -> Shots:
+    """Build a batch from ``base`` with per-shot overrides (scalars broadcast; SI units).
+
+    ``n`` is needed only when no override is an array.
+    """
+    per_shot = (muzzle_velocity, form_factor, wind_speed, wind_from)
+    size = _size(n, per_shot + ((np.empty(len(air)) if air is not None and not isinstance(air, Air) else None),))
+
+    def value(v, default, name):
+        if v is None:
+            return float(default)
+        return float(v) if np.ndim(v) == 0 else _compact(v, size, name)
+
+    rho, a0, t0 = _air_arrays(base.air if air is None else air, size)
+    return Shots(base=base, size=size,
+                 muzzle_velocity=value(muzzle_velocity, base.muzzle_velocity, "muzzle_velocity"),
+                 form_factor=value(form_factor, base.form_factor, "form_factor"),
+                 wind_speed=value(wind_speed, base.wind_speed, "wind_speed"),
+                 wind_from=value(wind_from, base.wind_from, "wind_from"),
+                 rho=rho, speed_of_sound=a0, temperature=t0)
+
+
+def wind_vector(wind_speed, wind_from):
+    """(along-range, right) components of the air's velocity over the ground, for arrays: the
+    same convention as ``trajectory.Shot.wind_vector`` (from the clock; 90 deg = from the right)."""
+    return -wind_speed * np.cos(wind_from), -wind_speed * np.sin(wind_from)
+
+
+MAX_UNIFORM_CELLS = 20000
+
+
+def _uniform_spacing(machs: np.ndarray) -> float | None:
+    """The widest even spacing of which every table Mach is a whole multiple (from the first), if any."""
+    if machs.size < 2 or not np.all(np.diff(machs) > 0):
+        return None
+    span = machs - machs[0]
+    smallest = float(np.diff(machs).min())
+    for parts in range(1, 9):
+        q = smallest / parts
+        cells = span / q
+        if cells[-1] <= MAX_UNIFORM_CELLS and np.all(np.abs(cells - np.round(cells)) < 1e-6):
+            return float(span[-1] / round(cells[-1]))
+    return None
+
+
+def drag_function(machs, cds):
+    """``cd(M)`` over arrays: linear between table points, held constant beyond the ends
+    (the curve of ``drag.interpolator``).
+
+    The standard tables put every Mach on a 0.025 grid; re-tabulated on that even grid the same
+    broken line is found by arithmetic instead of a search, which makes the lookup ~6x faster
+    than ``np.interp`` (it was 70 % of the batch time). Uneven custom tables use ``np.interp``.
+    """
+    m = np.asarray(machs, dtype=float)
+    c = np.asarray(cds, dtype=float)
+    q = _uniform_spacing(m)
+    if q is None:
+        def cd_search(mach):
+            return np.interp(mach, m, c)
+
+        return cd_search
+    cells = int(round((m[-1] - m[0]) / q))
+    nodes = m[0] + q * np.arange(cells + 1)
+    nodes[-1] = m[-1]
+    values = np.interp(nodes, m, c)  # exact: every node lies on one segment of the broken line
+    slopes = np.diff(values) / np.diff(nodes)
+    # Cell k+1 holds segment k as intercept + slope*M; cells 0 and cells+1 hold the end values
+    # flat, so clamping the cell index is all the "held constant beyond the ends" needs.
+    slope = np.concatenate(([0.0], slopes, [0.0]))
+    intercept = np.concatenate(([values[0]], values[:-1] - slopes * nodes[:-1], [values[-1]]))
+    inv_q, shift, top = 1.0 / q, 1.0 - float(m[0]) / q, cells + 1
+
+    def cd(mach):
+        k = (mach * inv_q + shift).astype(np.intp)  # truncation = floor here: the sum is >= 0 in range
+        np.clip(k, 0, top, out=k)
+        return intercept[k] + slope[k] * mach
+
+    return cd
+
+
+def _rates(sh: Shots, *, wind: bool = True, level: bool = False):
+    """``trajectory.make_rates`` for the batch, built as ``trajectory._model`` builds it."""
+    b = sh.base
+    look = 0.0 if level else b.look_angle
+    sin_l, cos_l = math.sin(look), math.cos(look)
+    wx, wz = wind_vector(sh.wind_speed, sh.wind_from) if wind else (0.0, 0.0)
+    v_wind = (wx * cos_l, -wx * sin_l, wz)  # horizontal wind in the inclined LOS frame
+    k_drag = b.area * sh.form_factor / (2.0 * b.mass)
+    return _traj.make_rates(k_drag, drag_function(b.drag_mach, b.drag_cd), v_wind, -_traj.G * sin_l,
+                            -_traj.G * cos_l, sin_l, cos_l, sh.rho, sh.speed_of_sound, sh.temperature)
+
+
+def _launch(sh: Shots, elevation):
+    """State at the muzzle, (t, y, z, vx, vy, vz): bore ``elevation`` above the LOS."""
+    n = sh.size
+    v0 = sh.muzzle_velocity
+    zeros = np.zeros(n)
+    return (zeros, np.full(n, -sh.base.sight_height), zeros, np.broadcast_to(v0 * np.cos(elevation), (n,)),
+            np.broadcast_to(v0 * np.sin(elevation), (n,)), zeros)
+
+
+def _alive(s, vmin2: float, with_vz: bool = True):
+    v2 = s[3] * s[3] + s[4] * s[4] + (s[5] * s[5] if with_vz else 0.0)
+    return (s[3] > 0.0) & (v2 >= vmin2) & np.isfinite(v2)
+
+
+def _heights_at_zero(rates, sh: Shots, elevation: np.ndarray):
+    """y at the zero range for each shot (no wind, level), and whether each got there."""
+    xz = sh.base.zero_range
+    steps = max(1, math.ceil(xz / sh.base.step))
+    h = xz / steps
+    s, x = _launch(sh, elevation), 0.0
+    ok = np.ones(sh.size, dtype=bool)
+    vmin2 = sh.base.min_velocity**2
+    for _ in range(steps):
+        s = _traj.rk4_step(rates, x, s, h)
+        x += h
+        ok &= _alive(s, vmin2, with_vz=False)
+    return s[1], ok
+
+
+def zero_elevation(sh: Shots) -> np.ndarray:
+    """Bore elevation above the LOS that zeroes each shot at the base zero range (rad; NaN where
+    the shot cannot be zeroed).
+
+    The iteration of ``trajectory.zero_elevation`` run on every shot at once (a first step with
+    slope dy/de ~ x, then secant), each shot frozen at its own convergence, so each result is the
+    single-shot one.
+    """
+    xz = sh.base.zero_range
+    if xz <= 0:
+        raise _traj.TrajectoryError("zero range must be positive")
+    n = sh.size
+    rates = _rates(sh, wind=False, level=True)
+    e0 = np.full(n, math.atan2(sh.base.sight_height, xz))
+    with np.errstate(all="ignore"):
+        y0, ok = _heights_at_zero(rates, sh, e0)
+        e1 = e0 - y0 / xz
+        result = np.full(n, np.nan)
+        pending = ok.copy()
+        for _ in range(ZERO_ITERATIONS):
+            if not pending.any():
+                break
+            y1, reached = _heights_at_zero(rates, sh, e1)
+            pending &= reached
+            done = pending & (np.abs(y1) < ZERO_TOLERANCE)
+            result[done] = e1[done]
+            pending &= ~done
+            slope = np.where(e1 != e0, (y1 - y0) / (e1 - e0), xz)
+            slope = np.where(slope > 0, slope, xz)
+            e_next = e1 - y1 / slope
+            e0 = np.where(pending, e1, e0)
+            y0 = np.where(pending, y1, y0)
+            e1 = np.where(pending, e_next, e1)
+            pending &= (e1 > -0.5) & (e1 < 0.7)
+    return result
+
+
+@dataclass(frozen=True)
+class Rows:
+    """Rows of a batch, SI, arrays of shape (shots, ranges); NaN where ``reached`` is False.
+
+    ``drop`` is below the LOS, ``windage`` right of it, ``drop_bore`` below the projected bore axis.
+    """
+
+    range: np.ndarray  # (ranges,) or, for ``impact``, (shots, 1)
+    elevation: np.ndarray  # (shots,)
+    time: np.ndarray
+    drop: np.ndarray
+    windage: np.ndarray
+    velocity: np.ndarray
+    energy: np.ndarray
+    drop_bore: np.ndarray
+    reached: np.ndarray  # bool
+
+
+def _elevations(sh: Shots, elevation) -> np.ndarray:
+    if elevation is None:
+        return zero_elevation(sh)
+    return np.broadcast_to(np.asarray(elevation, dtype=float), (sh.size,)).astype(float)
+
+
+def _rows(sh: Shots, elevation: np.ndarray, x, states: list, alive: np.ndarray) -> Rows:
+    """Assemble rows from the recorded states (each a (t, y, z, vx, vy, vz) tuple of arrays)."""
+    n, k = sh.size, len(states)
+    cols = np.empty((6, n, k))
+    for j, s in enumerate(states):
+        for c in range(6):
+            cols[c, :, j] = s[c]
+    t, y, z, vx, vy, vz = cols
+    v2 = vx * vx + vy * vy + vz * vz
+    xs = np.asarray(x, dtype=float)
+    y_bore = -sh.base.sight_height + (xs if xs.ndim == 2 else xs[None, :]) * np.tan(elevation)[:, None]
+    out = dict(time=t, drop=-y, windage=z, velocity=np.sqrt(v2), energy=0.5 * sh.base.mass * v2,
+               drop_bore=y_bore - y)
+    for key, arr in out.items():
+        arr[~alive] = np.nan
+    return Rows(range=xs, elevation=elevation, reached=alive, **out)
+
+
+def solve(sh: Shots, ranges, elevation=None) -> Rows:
+    """Fly every shot and return rows at exactly the requested ranges (m along the LOS).
+
+    ``elevation`` (rad, one for all or one per shot) defaults to each shot's own zero. The
+    step grid is ``trajectory.solve``'s, so every shot matches the single-shot solver.
+    """
+    stops = sorted({float(r) for r in np.ravel(np.asarray(ranges, dtype=float))})
+    if not stops:
+        raise _traj.TrajectoryError("no ranges requested")
+    if stops[0] < 0:
+        raise _traj.TrajectoryError("ranges must not be negative")
+    elev = _elevations(sh, elevation)
+    rates = _rates(sh)
+    vmin2 = sh.base.min_velocity**2
+    with np.errstate(all="ignore"):
+        s = _launch(sh, elev)
+        alive = np.isfinite(elev)
+        wanted = {r: j for j, r in enumerate(stops)}
+        states: list = [None] * len(stops)
+        reached = np.zeros((sh.size, len(stops)), dtype=bool)
+        if 0.0 in wanted:
+            states[0], reached[:, 0] = s, alive
+        x = 0.0
+        for x_next in _traj._grid(stops, sh.base.step):
+            s = _traj.rk4_step(rates, x, s, x_next - x)
+            x = x_next
+            alive = alive & _alive(s, vmin2)
+            j = wanted.get(x)
+            if j is not None:
+                states[j], reached[:, j] = s, alive
+        return _rows(sh, elev, stops, states, reached)
+
+
+def impact(sh: Shots, distance, elevation=None, *, steps: int | None = None) -> Rows:
+    """Each shot flown to its own range ``distance`` (m, one per shot): one row each.
+
+    Each shot takes the same number of equal steps (``steps``, by default enough that none is
+    longer than the base step), so the step error is the single-shot solver's; used where the
+    range itself is uncertain (Monte Carlo).
+    """
+    d = np.broadcast_to(np.asarray(distance, dtype=float), (sh.size,))
+    if not np.all(d > 0):
+        raise _traj.TrajectoryError("impact distances must be positive")
+    elev = _elevations(sh, elevation)
+    rates = _rates(sh)
+    vmin2 = sh.base.min_velocity**2
+    if steps is None:
+        steps = max(1, math.ceil(float(d.max()) / sh.base.step))
+    with np.errstate(all="ignore"):
+        s = _launch(sh, elev)
+        alive = np.isfinite(elev)
+        x = np.zeros(sh.size)
+        for k in range(1, steps + 1):
+            x_next = d * (k / steps)
+            s = _traj.rk4_step(rates, x, s, x_next - x)
+            x = x_next
+            alive = alive & _alive(s, vmin2)
+        return _rows(sh, elev, d[:, None], [s], alive[:, None])

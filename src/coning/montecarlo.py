@@ -1,0 +1,386 @@
+"""Monte Carlo dispersion and hit probability: sampling and statistics around the batch solver.
+
+Pure: SI in, SI out, no printing. Randomness comes from a seeded ``numpy.random.SeedSequence``
+with one stream per error source, so a run is reproducible from its seed, does not depend on
+the chunk size, and a source rerun alone ("what does the wind cost me?") sees exactly the draws
+it saw in the full run.
+
+The shot model (THEORY.md §2 with the corrections of ``coning table``):
+- the rifle is zeroed once, at the profile's conditions (``trajectory.zero_elevation``);
+- the shooter holds the ``coning table`` solution for the nominal range and wind: the dial angles
+  of ``table.dial_angles``, which move the point of impact by ``d tan(angle)`` at distance d;
+- each shot flies the point-mass trajectory (``batch``) with its own muzzle velocity, BC, wind
+  speed and direction, to its own true distance (range-estimation error), plus an aiming error
+  per axis;
+- the crosswind jump (``solution.jump``, for the shot's own crosswind) is applied on the vertical
+  from the 10 yd establishment distance on (``jump.impact_offset``), and the spin drift
+  (``solution.drift``) on the horizontal, as in ``coning table``.
+With every uncertainty zero each shot lands on the point of aim. The jump is tabulated against the
+crosswind at the nominal muzzle velocity (its dependence on the shot's own velocity, through
+gamma0 = W/V, is second order), the spin drift against the distance along the nominal trajectory.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, replace
+from typing import Callable
+
+import numpy as np
+
+from . import batch as _batch
+from . import jump as _jump
+from . import solution as _sol
+from . import table as _table
+from . import trajectory as _traj
+from .profile import Profile
+
+SOURCES = ("mv", "bc", "wind", "wind_dir", "range", "aim")
+SOURCE_LABELS = {"mv": "muzzle velocity", "bc": "ballistic coefficient", "wind": "wind speed",
+                 "wind_dir": "wind direction", "range": "range estimate", "aim": "aiming"}
+CHUNK = 10_000  # shots per batch: the fastest per shot here, and a few MB of arrays
+SOURCE_SHOTS = 100_000  # each source rerun alone with at most this many shots
+_GRID = 97  # nodes of the tabulated jump (vs crosswind) and spin drift (vs distance)
+_SPAN = 7.0  # the tables reach this many standard deviations
+ES_DIRECTIONS = 180  # directions whose extreme shots are kept for the extreme spread
+
+
+@dataclass(frozen=True)
+class Uncertainty:
+    """One standard deviation of each error source, SI (the aim per axis)."""
+
+    muzzle_velocity: float = 0.0  # m/s
+    bc: float = 0.0  # relative (0.01 = 1 % of the BC, or of the drag of a custom table)
+    wind_speed: float = 0.0  # m/s
+    wind_direction: float = 0.0  # rad
+    range: float = 0.0  # m
+    aim: float = 0.0  # rad, vertical and horizontal alike
+
+    def only(self, source: str) -> Uncertainty:
+        return Uncertainty(**{f: (getattr(self, f) if _FIELD[source] == f else 0.0) for f in _FIELD.values()})
+
+    def of(self, source: str) -> float:
+        return getattr(self, _FIELD[source])
+
+    def active(self) -> tuple[str, ...]:
+        return tuple(s for s in SOURCES if self.of(s) > 0)
+
+
+_FIELD = {"mv": "muzzle_velocity", "bc": "bc", "wind": "wind_speed", "wind_dir": "wind_direction",
+          "range": "range", "aim": "aim"}
+
+
+@dataclass(frozen=True)
+class Target:
+    """A circle (``width`` = ``height`` = diameter) or a width x height rectangle, centred on the aim point."""
+
+    width: float
+    height: float
+    circle: bool
+
+    def hits(self, horizontal: np.ndarray, vertical: np.ndarray) -> np.ndarray:
+        if self.circle:
+            r = 0.5 * self.width
+            return horizontal * horizontal + vertical * vertical <= r * r
+        return (np.abs(horizontal) <= 0.5 * self.width) & (np.abs(vertical) <= 0.5 * self.height)
+
+
+def check(distance: float, shots: int, unc: Uncertainty, target: Target, profile: Profile) -> None:
+    """Refuse inputs the model cannot represent; messages name the quantity (the CLI adds the flag)."""
+    if not distance > _jump.ESTABLISHMENT_DISTANCE:
+        raise ValueError(f"distance: the target must be beyond {_jump.ESTABLISHMENT_DISTANCE:.3f} m")
+    if shots < 1:
+        raise ValueError("shots: expected at least 1")
+    for name in _FIELD.values():
+        v = getattr(unc, name)
+        if not (math.isfinite(v) and v >= 0):
+            raise ValueError(f"{name}: a standard deviation must be a finite number >= 0")
+    if unc.muzzle_velocity > 0.1 * profile.rifle.muzzle_velocity:
+        raise ValueError("muzzle_velocity: an SD over 10 % of the muzzle velocity is not a velocity spread")
+    if unc.bc > 0.15:
+        raise ValueError("bc: an SD over 15 % of the BC is not a BC uncertainty")
+    if unc.range > 0.2 * distance:
+        raise ValueError("range: an SD over 20 % of the range is not a range estimate")
+    if unc.aim > 0.05:
+        raise ValueError("aim: an SD over 50 mrad is not an aiming error")
+    if not (target.width > 0 and target.height > 0 and math.isfinite(target.width * target.height)):
+        raise ValueError("target: width and height must be positive")
+
+
+# --- the shot model ---------------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class Problem:
+    """Everything fixed across shots: the nominal solution and the corrections as functions."""
+
+    profile: Profile
+    distance: float
+    uncertainty: Uncertainty
+    target: Target
+    base: _traj.Shot
+    zero: float  # bore above the LOS, rad
+    hold_elevation: float  # rad, table.dial_angles for the nominal shot
+    hold_windage: float
+    nominal: _table.TableRow
+    jump_crosswind: np.ndarray  # m/s, toward the right
+    jump_angle: np.ndarray  # rad, positive up, at each crosswind
+    drift_range: np.ndarray  # m
+    drift: np.ndarray  # m, positive right, at each range
+    jump_per_rad: np.ndarray  # m of vertical offset per rad of jump, at each drift_range
+    corrections: tuple[_table.Correction, _table.Correction]
+
+
+def prepare(profile: Profile, distance: float, uncertainty: Uncertainty, target: Target, *, jump: bool = True,
+            jump_method: str = "coning", spin_drift: bool = True, drift_method: str = "scf",
+            sg: float | None = None) -> Problem:
+    """The nominal ``coning table`` solution at ``distance`` and the corrections tabulated over the spread
+    of crosswinds and distances the shots will see (each value from ``solution.jump``/``solution.drift``)."""
+    rt = _table.build(profile, [distance], jump=jump, jump_method=jump_method, spin_drift=spin_drift,
+                      drift_method=drift_method, sg=sg)
+    row = rt.rows[0]
+    base = _sol.shot(profile)
+    stab = None
+    if jump or spin_drift:
+        try:
+            stab = _sol.stability(profile, sg=sg)[0]
+        except ValueError:  # aerodynamic data missing: the table says so, and so do we
+            stab = None
+
+    # Jump against the crosswind (toward the right): it depends on the wind through that alone.
+    speed = abs(profile.wind.speed) + _SPAN * uncertainty.wind_speed
+    nominal_cw = float(_batch.wind_vector(profile.wind.speed, profile.wind.direction)[1])
+    cws = np.unique(np.concatenate([np.linspace(-speed, speed, _GRID), [nominal_cw, 0.0]]))
+    angles = np.zeros_like(cws)
+    jump_on = jump and stab is not None and (rt.jump.applied or profile.wind.speed == 0)
+    if jump_on:
+        for k, cw in enumerate(cws):
+            if cw == 0:
+                continue
+            jr = _sol.jump(profile, abs(cw), 1.5 * math.pi if cw > 0 else 0.5 * math.pi, stab=stab)
+            angles[k] = jr.angle(jump_method)
+        if not np.all(np.isfinite(angles)):
+            angles[:] = 0.0
+            jump_on = False
+    jc = rt.jump
+    if jump_on and not jc.applied:  # no nominal wind, but the sampled winds do jump the bullet
+        jc = replace(jc, applied=True, detail=f"{jump_method} method, for each shot's crosswind")
+
+    lo = max(0.1 * distance, distance - _SPAN * uncertainty.range)
+    ranges = np.unique(np.concatenate([np.linspace(lo, distance + _SPAN * uncertainty.range, _GRID), [distance]]))
+    if uncertainty.range == 0:
+        ranges = np.array([distance])
+    drift = np.zeros_like(ranges)
+    if spin_drift and rt.spin_drift.applied and stab is not None:
+        dr = _sol.drift(profile, [float(r) for r in ranges], stab=stab, elevation=rt.elevation)
+        by_range = {r.range: dr.value(r, drift_method) for r in dr.rows}
+        drift = np.array([by_range[float(r)] for r in ranges], dtype=float)
+    per_rad = np.array([_jump.impact_offset(1.0, float(r)) for r in ranges])  # linear in the angle
+    return Problem(profile=profile, distance=distance, uncertainty=uncertainty, target=target, base=base,
+                   zero=rt.elevation, hold_elevation=row.elevation, hold_windage=row.windage_dial, nominal=row,
+                   jump_crosswind=cws, jump_angle=angles, drift_range=ranges, drift=drift, jump_per_rad=per_rad,
+                   corrections=(jc, rt.spin_drift))
+
+
+def streams(seed: int, sources=SOURCES) -> dict[str, np.random.Generator]:
+    """One independent generator per error source, all from one seed."""
+    children = np.random.SeedSequence(seed).spawn(len(SOURCES))
+    return {s: np.random.default_rng(children[SOURCES.index(s)]) for s in sources}
+
+
+def impacts(problem: Problem, n: int, draws: dict[str, np.ndarray], unc: Uncertainty) -> tuple[np.ndarray, np.ndarray]:
+    """(horizontal right, vertical up) of each shot relative to the aim point, m; NaN for a shot that
+    does not reach the target. ``draws`` holds standard normals per source (aim: two columns)."""
+    p = problem
+    prof, base = p.profile, p.base
+
+    def z(source, column=None):
+        d = draws.get(source)
+        if d is None or unc.of(source) == 0:
+            return 0.0
+        return d if column is None else d[:, column]
+
+    mv = np.maximum(base.muzzle_velocity + unc.muzzle_velocity * z("mv"), 0.2 * base.muzzle_velocity)
+    form = base.form_factor / np.maximum(1.0 + unc.bc * z("bc"), 0.1)
+    speed = prof.wind.speed + unc.wind_speed * z("wind")
+    wfrom = prof.wind.direction + unc.wind_direction * z("wind_dir")
+    far = p.distance + _SPAN * p.uncertainty.range
+    dist = np.clip(p.distance + unc.range * z("range"), 0.1 * p.distance, far)
+    sh = _batch.shots(base, n, muzzle_velocity=mv, form_factor=form, wind_speed=speed, wind_from=wfrom)
+    if np.ndim(dist) == 0:
+        rows = _batch.solve(sh, [float(dist)], elevation=p.zero)  # the range table's own step grid
+        dist = np.full(n, float(dist))
+    else:
+        # A step count fixed by the problem, not by the chunk's longest shot, keeps runs chunk-independent.
+        rows = _batch.impact(sh, dist, elevation=p.zero, steps=max(1, math.ceil(far / base.step)))
+    drop, windage = rows.drop[:, 0], rows.windage[:, 0]
+    crosswind = np.broadcast_to(_batch.wind_vector(speed, wfrom)[1], (n,))
+    jump = np.interp(crosswind, p.jump_crosswind, p.jump_angle)
+    if p.drift_range.size == 1:
+        per_rad, drift = p.jump_per_rad[0], p.drift[0]
+    else:
+        per_rad = np.interp(dist, p.drift_range, p.jump_per_rad)
+        drift = np.interp(dist, p.drift_range, p.drift)
+    vertical = -drop + jump * per_rad + dist * np.tan(p.hold_elevation + unc.aim * z("aim", 0))
+    horizontal = windage + drift + dist * np.tan(p.hold_windage + unc.aim * z("aim", 1))
+    return horizontal, vertical
+
+
+# --- statistics -------------------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class Dispersion:
+    """Statistics of one run, SI; vertical up and horizontal right of the aim point are positive."""
+
+    shots: int
+    lost: int  # shots that did not reach the target (counted as misses)
+    hits: int
+    mean_vertical: float
+    mean_horizontal: float
+    sd_vertical: float
+    sd_horizontal: float
+    extreme_spread: float
+
+    @property
+    def hit_probability(self) -> float:
+        return self.hits / self.shots
+
+    @property
+    def hit_probability_se(self) -> float:
+        """Binomial standard error of the hit probability."""
+        p = self.hit_probability
+        return math.sqrt(p * (1.0 - p) / self.shots)
+
+
+_DIRECTIONS = np.column_stack([np.cos(np.arange(ES_DIRECTIONS) * math.pi / ES_DIRECTIONS),
+                               np.sin(np.arange(ES_DIRECTIONS) * math.pi / ES_DIRECTIONS)])  # (directions, 2)
+
+
+class _Accumulator:
+    """Running sums (about a shift, for precision) and extreme points, so memory stays per chunk."""
+
+    def __init__(self, target: Target):
+        self.target = target
+        self.shots = self.lost = self.hits = self.count = 0
+        self.shift: tuple[float, float] | None = None
+        self.sums = np.zeros(4)  # dh, dv, dh^2, dv^2
+        self.keep = np.empty((0, 2))
+
+    def add(self, horizontal: np.ndarray, vertical: np.ndarray) -> None:
+        ok = np.isfinite(horizontal) & np.isfinite(vertical)
+        self.shots += horizontal.size
+        self.lost += int(horizontal.size - ok.sum())
+        h, v = horizontal[ok], vertical[ok]
+        if not h.size:
+            return
+        self.hits += int(self.target.hits(h, v).sum())
+        if self.shift is None:
+            self.shift = (float(h.mean()), float(v.mean()))
+        dh, dv = h - self.shift[0], v - self.shift[1]
+        self.sums += (dh.sum(), dv.sum(), (dh * dh).sum(), (dv * dv).sum())
+        self.count += h.size
+        self.keep = _extremes(np.concatenate([self.keep, np.column_stack([h, v])]))
+
+    def result(self) -> Dispersion:
+        if self.count == 0:
+            raise _traj.TrajectoryError("no shot reaches the target: every one slows below the minimum velocity")
+        n = self.count
+        mh, mv = self.sums[0] / n, self.sums[1] / n
+        ddof = 1 if n > 1 else 0
+        var_h = max(self.sums[2] - n * mh * mh, 0.0) / max(n - ddof, 1)
+        var_v = max(self.sums[3] - n * mv * mv, 0.0) / max(n - ddof, 1)
+        return Dispersion(shots=self.shots, lost=self.lost, hits=self.hits, mean_vertical=mv + self.shift[1],
+                          mean_horizontal=mh + self.shift[0], sd_vertical=math.sqrt(var_v),
+                          sd_horizontal=math.sqrt(var_h), extreme_spread=_diameter(self.keep))
+
+
+def _extremes(points: np.ndarray) -> np.ndarray:
+    """The points that are farthest along one of ``ES_DIRECTIONS`` directions: at most twice that
+    many, with the set's extreme spread to within 1 - cos(pi / (2 ES_DIRECTIONS)) (4e-5 relative).
+
+    (A convex hull would be exact but keeps every shot of a one-source run, whose impacts lie on a
+    curve, all of them hull vertices.)"""
+    if len(points) <= 2 * ES_DIRECTIONS:
+        return points
+    proj = _DIRECTIONS @ points.T  # one row per direction: the reductions run along contiguous memory
+    idx = np.unique(np.concatenate([np.argmax(proj, axis=1), np.argmin(proj, axis=1)]))
+    return points[idx]
+
+
+def _diameter(points: np.ndarray) -> float:
+    if len(points) < 2:
+        return 0.0
+    d = points[:, None, :] - points[None, :, :]
+    return float(np.sqrt((d * d).sum(axis=2).max()))
+
+
+# --- runs -------------------------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class SourceShare:
+    source: str
+    sd: float  # the input standard deviation, SI
+    dispersion: Dispersion
+    share: float  # of the summed variances (vertical + horizontal) of all sources alone
+    share_vertical: float
+    share_horizontal: float
+
+
+@dataclass(frozen=True)
+class Result:
+    problem: Problem
+    seed: int
+    total: Dispersion
+    sources: tuple[SourceShare, ...] = field(default=())
+    source_shots: int = 0
+
+
+Progress = Callable[[int, int], None]
+
+
+def _run(problem: Problem, shots: int, seed: int, unc: Uncertainty, chunk: int, progress: Progress | None,
+         done: int, total: int) -> Dispersion:
+    gens = streams(seed)
+    acc = _Accumulator(problem.target)
+    left = shots
+    while left:
+        n = min(chunk, left)
+        draws = {s: gens[s].standard_normal((n, 2) if s == "aim" else n) for s in unc.active()}
+        h, v = impacts(problem, n, draws, unc)
+        acc.add(h, v)
+        left -= n
+        done += n
+        if progress:
+            progress(done, total)
+    return acc.result()
+
+
+def simulate(problem: Problem, shots: int, seed: int, *, sources: bool = True, source_shots: int = SOURCE_SHOTS,
+             chunk: int = CHUNK, progress: Progress | None = None) -> Result:
+    """``shots`` shots with every uncertainty, then (``sources``) each source alone on up to
+    ``source_shots`` shots of the same draws; ``progress(done, total)`` after each chunk."""
+    unc = problem.uncertainty
+    active = unc.active() if sources else ()
+    per_source = min(shots, source_shots)
+    total_shots = shots + per_source * len(active)
+    total = _run(problem, shots, seed, unc, chunk, progress, 0, total_shots)
+    alone = []
+    done = shots
+    for s in active:
+        alone.append((s, _run(problem, per_source, seed, unc.only(s), chunk, progress, done, total_shots)))
+        done += per_source
+    var = [(d.sd_vertical**2, d.sd_horizontal**2) for _, d in alone]
+    sum_v = sum(v for v, _ in var)
+    sum_h = sum(h for _, h in var)
+    shares = []
+    for (s, d), (vv, vh) in zip(alone, var):
+        shares.append(SourceShare(source=s, sd=unc.of(s), dispersion=d,
+                                  share=(vv + vh) / (sum_v + sum_h) if sum_v + sum_h > 0 else 0.0,
+                                  share_vertical=vv / sum_v if sum_v > 0 else 0.0,
+                                  share_horizontal=vh / sum_h if sum_h > 0 else 0.0))
+    return Result(problem=problem, seed=seed, total=total, sources=tuple(shares),
+                  source_shots=per_source if active else 0)
+
+
+def new_seed() -> int:
+    """A fresh seed from the operating system, small enough to type back in with --seed."""
+    return int(np.random.SeedSequence().entropy % (2**63))
