@@ -147,11 +147,14 @@ def test_impact_on_the_step_grid_is_the_single_solver():
 
 
 def test_impact_at_odd_distances_is_within_step_error():
+    """Off the step grid the batch takes its own equal steps: both sit within the step error
+    (0.01 in) of the converged trajectory."""
     base = reference_shot()
     d = np.array([987.6, 812.3, 401.0, 95.5])
     rows = B.impact(B.shots(base, n=4), d)
+    elevation = T.zero_elevation(base)
     for i, x in enumerate(d):
-        r = T.solve(base, [float(x)], events=False).rows[0]
+        r = T.solve(dataclasses.replace(base, step=base.step / 16), [float(x)], elevation, events=False).rows[0]
         assert abs(rows.drop[i, 0] - r.drop) < 0.01 * INCH, f"{x} m drop {rows.drop[i, 0] - r.drop:+.2e} m"
         assert abs(rows.windage[i, 0] - r.windage) < 0.01 * INCH
         assert rows.range[i, 0] == x

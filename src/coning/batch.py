@@ -10,7 +10,7 @@ constant beyond its ends, evaluated over arrays.
 Every shot may differ in muzzle velocity, form factor (BC), bore elevation, wind speed
 and direction, and atmosphere; mass, calibre, sight height, zero range, drag table,
 look angle and step come from one base ``trajectory.Shot``. Rows are taken on the
-same step grid as ``trajectory.solve`` (``trajectory._grid``), so each shot's result
+same step grid as ``trajectory.solve`` (``trajectory.step_grid``), so each shot's result
 equals the single-shot solver's to rounding.
 
 A shot that cannot be zeroed or slows below ``min_velocity`` is not an error here (one
@@ -121,12 +121,6 @@ def shots(base: _traj.Shot, n: int | None = None, *, muzzle_velocity=None, form_
                  rho=rho, speed_of_sound=a0, temperature=t0)
 
 
-def wind_vector(wind_speed, wind_from):
-    """(along-range, right) components of the air's velocity over the ground, for arrays: the
-    same convention as ``trajectory.Shot.wind_vector`` (from the clock; 90 deg = from the right)."""
-    return -wind_speed * np.cos(wind_from), -wind_speed * np.sin(wind_from)
-
-
 MAX_UNIFORM_CELLS = 20000
 
 
@@ -180,15 +174,12 @@ def drag_function(machs, cds):
 
 
 def _rates(sh: Shots, *, wind: bool = True, level: bool = False):
-    """``trajectory.make_rates`` for the batch, built as ``trajectory._model`` builds it."""
+    """``trajectory.make_rates`` for the batch, through ``trajectory.shot_rates`` like the single-shot solver."""
     b = sh.base
-    look = 0.0 if level else b.look_angle
-    sin_l, cos_l = math.sin(look), math.cos(look)
-    wx, wz = wind_vector(sh.wind_speed, sh.wind_from) if wind else (0.0, 0.0)
-    v_wind = (wx * cos_l, -wx * sin_l, wz)  # horizontal wind in the inclined LOS frame
-    k_drag = b.area * sh.form_factor / (2.0 * b.mass)
-    return _traj.make_rates(k_drag, drag_function(b.drag_mach, b.drag_cd), v_wind, -_traj.G * sin_l,
-                            -_traj.G * cos_l, sin_l, cos_l, sh.rho, sh.speed_of_sound, sh.temperature)
+    rates, _ = _traj.shot_rates(b.area, b.mass, sh.form_factor, drag_function(b.drag_mach, b.drag_cd),
+                                sh.wind_speed, sh.wind_from, 0.0 if level else b.look_angle, sh.rho,
+                                sh.speed_of_sound, sh.temperature, wind=wind, cos=np.cos, sin=np.sin)
+    return rates
 
 
 def _launch(sh: Shots, elevation):
@@ -322,7 +313,7 @@ def solve(sh: Shots, ranges, elevation=None) -> Rows:
         if 0.0 in wanted:
             states[0], reached[:, 0] = s, alive
         x = 0.0
-        for x_next in _traj._grid(stops, sh.base.step):
+        for x_next in _traj.step_grid(stops, sh.base.step):
             s = _traj.rk4_step(rates, x, s, x_next - x)
             x = x_next
             alive = alive & _alive(s, vmin2)

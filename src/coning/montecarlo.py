@@ -148,7 +148,7 @@ def prepare(profile: Profile, distance: float, uncertainty: Uncertainty, target:
 
     # Jump against the crosswind (toward the right): it depends on the wind through that alone.
     speed = abs(profile.wind.speed) + _SPAN * uncertainty.wind_speed
-    nominal_cw = float(_batch.wind_vector(profile.wind.speed, profile.wind.direction)[1])
+    nominal_cw = float(_traj.wind_components(profile.wind.speed, profile.wind.direction)[1])
     cws = np.unique(np.concatenate([np.linspace(-speed, speed, _GRID), [nominal_cw, 0.0]]))
     angles = np.zeros_like(cws)
     jump_on = jump and stab is not None and (rt.jump.applied or profile.wind.speed == 0)
@@ -213,7 +213,7 @@ def impacts(problem: Problem, n: int, draws: dict[str, np.ndarray], unc: Uncerta
         # A step count fixed by the problem, not by the chunk's longest shot, keeps runs chunk-independent.
         rows = _batch.impact(sh, dist, elevation=p.zero, steps=max(1, math.ceil(far / base.step)))
     drop, windage = rows.drop[:, 0], rows.windage[:, 0]
-    crosswind = np.broadcast_to(_batch.wind_vector(speed, wfrom)[1], (n,))
+    crosswind = np.broadcast_to(_traj.wind_components(speed, wfrom, np.cos, np.sin)[1], (n,))
     jump = np.interp(crosswind, p.jump_crosswind, p.jump_angle)
     if p.drift_range.size == 1:
         per_rad, drift = p.jump_per_rad[0], p.drift[0]

@@ -18,12 +18,13 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from functools import cache
 
 from . import drag as _drag
 from .atmosphere import DENSITY_EXPONENT, LAPSE, Air, density, speed_of_sound
 
 G = 9.80665
-DEFAULT_STEP = 22.86  # m (25 yd); RK4 error at this step is below 0.01 in at 1000 yd
+DEFAULT_STEP = 45.72  # m (50 yd): RK4 error at 1000 yd under 0.01 in in drop and windage, 0.2 ft/s
 TRANSONIC_MACH = 1.2
 SUBSONIC_MACH = 1.0
 
@@ -66,7 +67,13 @@ class Shot:
 
     def wind_vector(self) -> tuple[float, float]:
         """(along-range, right) components of the air's velocity over the ground."""
-        return (-self.wind_speed * math.cos(self.wind_from), -self.wind_speed * math.sin(self.wind_from))
+        return wind_components(self.wind_speed, self.wind_from)
+
+
+def wind_components(speed, wind_from, cos=math.cos, sin=math.sin):
+    """(along-range, right) components of a wind blowing *from* ``wind_from`` (clockwise from a head
+    wind: pi/2 = from the right). ``cos``/``sin`` may be numpy's, for arrays of shots."""
+    return -speed * cos(wind_from), -speed * sin(wind_from)
 
 
 @dataclass(frozen=True)
@@ -137,6 +144,18 @@ def rk4_step(rates, x, s, h):
     )
 
 
+def shot_rates(area, mass, form_factor, cd, wind_speed, wind_from, look, rho0, a0, t0, *, wind: bool = True,
+               cos=math.cos, sin=math.sin):
+    """``make_rates`` for a shot: drag constant ``k = S i/(2m)``, the horizontal wind turned into the
+    (possibly inclined) LOS frame, gravity's components in it. Shot values may be numpy arrays (pass
+    numpy's ``cos``/``sin``); ``look`` is one angle for all."""
+    sin_l, cos_l = math.sin(look), math.cos(look)
+    wx, wz = wind_components(wind_speed, wind_from, cos, sin) if wind else (0.0, 0.0)
+    v_wind = (wx * cos_l, -wx * sin_l, wz)
+    k_drag = area * form_factor / (2.0 * mass)
+    return make_rates(k_drag, cd, v_wind, -G * sin_l, -G * cos_l, sin_l, cos_l, rho0, a0, t0), v_wind
+
+
 @dataclass(frozen=True)
 class _Model:
     rates: object
@@ -148,11 +167,9 @@ def _model(shot: Shot, *, wind: bool = True, level: bool = False) -> _Model:
     look = 0.0 if level else shot.look_angle
     rho0, a0, t0 = density(shot.air), speed_of_sound(shot.air), shot.air.temperature
     sin_l, cos_l = math.sin(look), math.cos(look)
-    wx, wz = shot.wind_vector() if wind else (0.0, 0.0)
-    v_wind = (wx * cos_l, -wx * sin_l, wz)  # horizontal wind in the inclined LOS frame
     cd = _drag.interpolator(shot.drag_mach, shot.drag_cd)
-    k_drag = shot.area * shot.form_factor / (2.0 * shot.mass)
-    rates = make_rates(k_drag, cd, v_wind, -G * sin_l, -G * cos_l, sin_l, cos_l, rho0, a0, t0)
+    rates, v_wind = shot_rates(shot.area, shot.mass, shot.form_factor, cd, shot.wind_speed, shot.wind_from, look,
+                               rho0, a0, t0, wind=wind)
     lapse_t = LAPSE / t0
 
     def mach(x, s):
@@ -167,8 +184,13 @@ def _model(shot: Shot, *, wind: bool = True, level: bool = False) -> _Model:
     return _Model(rates, mach, launch)
 
 
-def _grid(stops: list[float], step: float) -> list[float]:
+def step_grid(stops, step: float) -> list[float]:
     """Step ends from 0 to the last stop: a uniform grid with every stop inserted exactly."""
+    return list(_step_grid(tuple(stops), step))
+
+
+@cache
+def _step_grid(stops: tuple[float, ...], step: float) -> tuple[float, ...]:
     end = stops[-1]
     nodes = set(stops)
     n = int(end / step)
@@ -181,7 +203,7 @@ def _grid(stops: list[float], step: float) -> list[float]:
             merged[-1] = v
         else:
             merged.append(v)
-    return merged
+    return tuple(merged)
 
 
 def _height_at(model: _Model, shot: Shot, elevation: float, x_target: float) -> float:
@@ -235,22 +257,50 @@ def _row(shot: Shot, model: _Model, elevation: float, x: float, s, kind: str = "
                energy=0.5 * shot.mass * v2, drop_bore=y_bore - y, kind=kind)
 
 
-def _refine(model: _Model, x0: float, s0, m0: float, x1: float, m1: float, target: float):
-    """Exact crossing of Mach ``target`` between two step ends (secant on the sub-step length)."""
-    lo, m_lo, hi, m_hi = 0.0, m0, x1 - x0, m1
-    h = hi * (m0 - target) / (m0 - m1)
-    s = s0
+def _refine(model: _Model, x0: float, s0, m0: float, x1: float, s1, m1: float, target: float):
+    """Exact crossing of Mach ``target`` inside one step.
+
+    A first guess from the cubic Hermite interpolant of the state between the step ends (values and
+    x-derivatives), then secant steps on the length of a real RK4 sub-step from ``x0``: the drag
+    table's kinks (Mach 1.0 has one) make the interpolant alone a few decimetres off.
+    """
+    h = x1 - x0
+    d0 = model.rates(x0, s0[1], s0[3], s0[4], s0[5])
+    d1 = model.rates(x1, s1[1], s1[3], s1[4], s1[5])
+
+    def interpolated(theta: float):
+        t2, t3 = theta * theta, theta * theta * theta
+        a, b = 2 * t3 - 3 * t2 + 1, t3 - 2 * t2 + theta
+        c, d = -2 * t3 + 3 * t2, t3 - t2
+        return tuple(a * p + b * h * dp + c * q + d * h * dq for p, dp, q, dq in zip(s0, d0, s1, d1))
+
+    lo, m_lo, hi, m_hi = 0.0, m0, 1.0, m1
+    theta = (m0 - target) / (m0 - m1)
+    for _ in range(6):  # root of the interpolant: cheap arithmetic
+        m = model.mach(x0 + theta * h, interpolated(theta))
+        if m > target:
+            lo, m_lo = theta, m
+        else:
+            hi, m_hi = theta, m
+        theta = lo + (hi - lo) * (m_lo - target) / (m_lo - m_hi)
+    lo, m_lo, hi, m_hi = 0.0, m0, 1.0, m1
+    prev = None
+    s = s1
     for _ in range(30):
-        s = rk4_step(model.rates, x0, s0, h)
-        m = model.mach(x0 + h, s)
+        s = rk4_step(model.rates, x0, s0, theta * h)
+        m = model.mach(x0 + theta * h, s)
         if abs(m - target) < 1e-10:
             break
         if m > target:
-            lo, m_lo = h, m
+            lo, m_lo = theta, m
         else:
-            hi, m_hi = h, m
-        h = lo + (hi - lo) * (m_lo - target) / (m_lo - m_hi)
-    return x0 + h, s
+            hi, m_hi = theta, m
+        nxt = theta - (m - target) * (theta - prev[0]) / (m - prev[1]) if prev and m != prev[1] else None
+        if nxt is None or not lo < nxt < hi:
+            nxt = lo + (hi - lo) * (m_lo - target) / (m_lo - m_hi)
+        prev = (theta, m)
+        theta = nxt
+    return x0 + theta * h, s
 
 
 def solve(shot: Shot, ranges, elevation: float | None = None, *, dense: bool = False,
@@ -282,7 +332,7 @@ def solve(shot: Shot, ranges, elevation: float | None = None, *, dense: bool = F
     thresholds = [(TRANSONIC_MACH, "transonic"), (SUBSONIC_MACH, "subsonic")] if events else []
     thresholds = [th for th in thresholds if m_prev > th[0]]
     vmin2 = shot.min_velocity**2
-    for x_next in _grid(stops, shot.step):
+    for x_next in _step_grid(tuple(stops), shot.step):
         s_prev, x_prev = s, x
         s = rk4_step(rates, x, s, x_next - x)
         x = x_next
@@ -298,7 +348,7 @@ def solve(shot: Shot, ranges, elevation: float | None = None, *, dense: bool = F
             m_now = mach(x, s)
             while thresholds and m_now <= thresholds[0][0]:
                 target, name = thresholds.pop(0)
-                xe, se = _refine(model, x_prev, s_prev, m_prev, x, m_now, target)
+                xe, se = _refine(model, x_prev, s_prev, m_prev, x, s, m_now, target)
                 evs.append(_row(shot, model, elevation, xe, se, kind=name))
             m_prev = m_now
         if dense:
@@ -324,7 +374,7 @@ def time_to_mach(shot: Shot, target: float, elevation: float | None = None, limi
         x = x_next
         m_now = model.mach(x, s)
         if m_now <= target:
-            xe, se = _refine(model, x_prev, s_prev, m_prev, x, m_now, target)
+            xe, se = _refine(model, x_prev, s_prev, m_prev, x, s, m_now, target)
             return _row(shot, model, elevation, xe, se, kind=f"mach {target:g}")
         m_prev = m_now
     return None
