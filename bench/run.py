@@ -268,6 +268,26 @@ def evaluate(single: dict, batch_res: dict | None, cli_res: dict) -> list[dict]:
     return targets
 
 
+def sixdof_timing(duration: float = 0.5, runs: int = 3) -> dict:
+    """Seconds to simulate ``duration`` s of the paper's bullet in 6-DoF (one flight, the default step)."""
+    from coning import profile, solution, sixdof, trajectory
+
+    prof = profile.load(None)
+    model = solution.model(prof)
+    shot = solution.shot(prof)
+    b = prof.bullet
+    body = sixdof.Body(mass=b.mass, diameter=b.diameter, ix=model.ix, iy=model.iy)
+    launch = sixdof.launch_of(prof, trajectory.zero_elevation(shot), 0j, 0j)
+    aero, _ = sixdof.aero_from_model(model)
+    env = sixdof.environment_of(shot)
+    times = []
+    for _ in range(runs):
+        t0 = time.perf_counter()
+        sixdof.simulate(body, launch, env, aero, duration=duration)
+        times.append(time.perf_counter() - t0)
+    return {"duration_s": duration, "median_s": statistics.median(times), "runs": runs}
+
+
 def print_report(res: dict) -> None:
     m = res["machine"]
     print(f"coning benchmark, {res['when']}: {m['nproc']} x {m['cpu']}, Python {m['python']}, "
@@ -300,6 +320,10 @@ def print_report(res: dict) -> None:
         print(f"  split of coning {label} (warm, in-process): import typer {ph['import_typer_ms']:.1f}, "
               f"import coning.cli {ph['import_coning_cli_ms']:.1f}, typer builds the command tree "
               f"{ph['typer_get_command_ms']:.1f}, the command's imports and work {ph['command_ms']:.1f} ms")
+    sd = res.get("sixdof")
+    if sd:
+        print(f"\n6-DoF simulation of {sd['duration_s']:g} s of flight (paper's bullet, one flight): "
+              f"{sd['median_s']:.2f} s (median of {sd['runs']})")
     print("\nat 1000 yd (THEORY.md §2: drop 445.66 in, windage 123.62 in, 1048.7 ft/s)")
     print(f"  {'solver':38} {'drop in':>9} {'wind in':>9} {'v ft/s':>9}")
     for name, a in res["accuracy_1000yd"].items():
@@ -369,6 +393,7 @@ def main(argv=None) -> int:
     res["accuracy_1000yd"] = acc
     res["reference_1000yd"] = peers.REFERENCE_1000
 
+    res["sixdof"] = sixdof_timing()
     res["cli"] = cli(args.cli_runs)
     warm = cli_environments()["warm"]
     for label, cmd in CLI_COMMANDS.items():  # fill this environment's bytecode cache
@@ -376,6 +401,8 @@ def main(argv=None) -> int:
     res["startup_phases"] = startup_phases(warm)
     res["startup_imports"] = import_costs(warm)
     res["targets"] = evaluate(single, res["batch"], res["cli"])
+    res["targets"].append({"target": "6-DoF: 0.5 s of flight in under 10 s",
+                           "measured": f"{res['sixdof']['median_s']:.2f} s", "pass": res["sixdof"]["median_s"] < 10})
     res["problems"] = problems
     res["machine"]["load_average_end"] = list(os.getloadavg())
     print_report(res)

@@ -132,7 +132,7 @@ def test_progress_only_on_a_terminal_and_not_quiet(tmp_path):
 
 
 def _commands():
-    root = typer.main.get_command(cli.app)
+    root = typer.main.get_command(cli.full_app())
     out = []
 
     def walk(group, path):

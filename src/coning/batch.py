@@ -178,7 +178,8 @@ def _rates(sh: Shots, *, wind: bool = True, level: bool = False):
     b = sh.base
     rates, _ = _traj.shot_rates(b.area, b.mass, sh.form_factor, drag_function(b.drag_mach, b.drag_cd),
                                 sh.wind_speed, sh.wind_from, 0.0 if level else b.look_angle, sh.rho,
-                                sh.speed_of_sound, sh.temperature, wind=wind, cos=np.cos, sin=np.sin)
+                                sh.speed_of_sound, sh.temperature, wind=wind, cos=np.cos, sin=np.sin,
+                                sqrt=np.sqrt)
     return rates
 
 

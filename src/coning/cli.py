@@ -5,6 +5,7 @@ from __future__ import annotations
 import functools
 import inspect
 import math
+import os
 import sys
 import typing
 from typing import Annotated, Optional
@@ -446,10 +447,28 @@ def profile_validate(files: Annotated[list[str], typer.Argument(help="Profile fi
         raise typer.Exit(2)
 
 
-from . import cli_field, cli_sim, cli_stats  # noqa: E402  (they add commands to the apps above)
+CORE_COMMANDS = ("table", "stability", "twist", "jump", "drift")
+_REGISTERED: list[str] = []
 
-for _module in (cli_field, cli_stats, cli_sim):
-    _module.register(app, profile_app)
+
+def full_app() -> typer.Typer:
+    """The app with every command: the card, plot, profile, Monte Carlo and 6-DoF commands live in
+    their own modules, added here (start-up of the core commands does not pay for them)."""
+    if not _REGISTERED:
+        from . import cli_field, cli_sim, cli_stats
+
+        for module in (cli_field, cli_stats, cli_sim):
+            module.register(app, profile_app)
+        _REGISTERED.append("all")
+    return app
+
+
+def _app_for(args: list[str]) -> typer.Typer:
+    first = next((a for a in args if not a.startswith("-")), None)
+    completing = any(k.startswith("_CONING_COMPLETE") or k == "_TYPER_COMPLETE_ARGS" for k in os.environ)
+    if first in CORE_COMMANDS and not completing:
+        return app
+    return full_app()
 
 
 # --- entry point ------------------------------------------------------------------------------
@@ -464,7 +483,7 @@ def main(argv: Optional[list[str]] = None) -> int:
 
     args = sys.argv[1:] if argv is None else argv
     try:
-        cmd = typer.main.get_command(app)
+        cmd = typer.main.get_command(_app_for(args))
         rv = cmd.main(args=args, prog_name="coning", standalone_mode=False)
         return rv if isinstance(rv, int) else 0
     except typer_exc.Exit as exc:

@@ -11,7 +11,8 @@ lapse rate with height above the firing point.
 
 The same ``rates``/``rk4_step`` pair serves the single-shot solver here and the
 batch solver (``batch.py``), whose shot parameters are numpy arrays: only plain
-arithmetic and ``** 0.5`` are used, so floats and arrays both go through.
+arithmetic, powers and the injected ``sqrt``/``cos``/``sin`` are used, so floats and
+arrays both go through.
 """
 
 from __future__ import annotations
@@ -102,23 +103,24 @@ class Trajectory:
         return next((e for e in self.events if e.kind == kind), None)
 
 
-def make_rates(k_drag, cd, v_wind, gx, gy, sin_look, cos_look, rho0, a0, t0):
+def make_rates(k_drag, cd, v_wind, gx, gy, sin_look, cos_look, rho0, a0, t0, sqrt=math.sqrt):
     """Right-hand side of the equations of motion with x as the independent variable.
 
     ``k_drag = S i / (2 m)``; ``cd(M)`` the (standard or custom) drag function; the
-    returned function maps (x, t, y, z, vx, vy, vz) to their x-derivatives.
+    returned function maps (x, y, vx, vy, vz) to the x-derivatives of (t, y, z, vx, vy, vz).
+    ``sqrt`` is numpy's for arrays of shots.
     """
     wx, wy, wz = v_wind
     lapse_t = LAPSE / t0
+    k_rho = k_drag * rho0
 
     def rates(x, y, vx, vy, vz):
         ux = vx - wx
         uy = vy - wy
         uz = vz - wz
-        u = (ux * ux + uy * uy + uz * uz) ** 0.5
+        u = sqrt(ux * ux + uy * uy + uz * uz)
         ratio = 1.0 - lapse_t * (x * sin_look + y * cos_look)
-        mach = u / (a0 * ratio**0.5)
-        k = k_drag * rho0 * ratio**DENSITY_EXPONENT * cd(mach) * u
+        k = k_rho * ratio**DENSITY_EXPONENT * cd(u / (a0 * sqrt(ratio))) * u
         inv = 1.0 / vx
         return (inv, vy * inv, vz * inv, (gx - k * ux) * inv, (gy - k * uy) * inv, -k * uz * inv)
 
@@ -145,7 +147,7 @@ def rk4_step(rates, x, s, h):
 
 
 def shot_rates(area, mass, form_factor, cd, wind_speed, wind_from, look, rho0, a0, t0, *, wind: bool = True,
-               cos=math.cos, sin=math.sin):
+               cos=math.cos, sin=math.sin, sqrt=math.sqrt):
     """``make_rates`` for a shot: drag constant ``k = S i/(2m)``, the horizontal wind turned into the
     (possibly inclined) LOS frame, gravity's components in it. Shot values may be numpy arrays (pass
     numpy's ``cos``/``sin``); ``look`` is one angle for all."""
@@ -153,7 +155,7 @@ def shot_rates(area, mass, form_factor, cd, wind_speed, wind_from, look, rho0, a
     wx, wz = wind_components(wind_speed, wind_from, cos, sin) if wind else (0.0, 0.0)
     v_wind = (wx * cos_l, -wx * sin_l, wz)
     k_drag = area * form_factor / (2.0 * mass)
-    return make_rates(k_drag, cd, v_wind, -G * sin_l, -G * cos_l, sin_l, cos_l, rho0, a0, t0), v_wind
+    return make_rates(k_drag, cd, v_wind, -G * sin_l, -G * cos_l, sin_l, cos_l, rho0, a0, t0, sqrt), v_wind
 
 
 @dataclass(frozen=True)
@@ -276,7 +278,7 @@ def _refine(model: _Model, x0: float, s0, m0: float, x1: float, s1, m1: float, t
 
     lo, m_lo, hi, m_hi = 0.0, m0, 1.0, m1
     theta = (m0 - target) / (m0 - m1)
-    for _ in range(6):  # root of the interpolant: cheap arithmetic
+    for _ in range(3):  # toward the root of the interpolant: cheap arithmetic
         m = model.mach(x0 + theta * h, interpolated(theta))
         if m > target:
             lo, m_lo = theta, m
