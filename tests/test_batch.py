@@ -84,7 +84,7 @@ def test_custom_uneven_drag_table():
     """A Doppler-style table whose Machs share no even grid goes through np.interp, same result."""
     base = reference_shot(drag_mach=(0.0, 0.7, 0.93, 1.07, 1.31, 2.2, 3.3),
                           drag_cd=(0.16, 0.17, 0.25, 0.42, 0.39, 0.30, 0.26), form_factor=1.0)
-    assert B._uniform_spacing(np.array(base.drag_mach)) is None
+    assert drag.uniform_segments(base.drag_mach, base.drag_cd) is None
     mv = np.array([700.0, 800.0, 900.0])
     rows = B.solve(B.shots(base, muzzle_velocity=mv), RANGES)
     for i, v in enumerate(mv):

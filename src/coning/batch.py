@@ -26,6 +26,7 @@ from typing import Sequence
 
 import numpy as np
 
+from . import drag as _drag
 from . import trajectory as _traj
 from .atmosphere import Air, density, speed_of_sound
 
@@ -121,49 +122,24 @@ def shots(base: _traj.Shot, n: int | None = None, *, muzzle_velocity=None, form_
                  rho=rho, speed_of_sound=a0, temperature=t0)
 
 
-MAX_UNIFORM_CELLS = 20000
-
-
-def _uniform_spacing(machs: np.ndarray) -> float | None:
-    """The widest even spacing of which every table Mach is a whole multiple (from the first), if any."""
-    if machs.size < 2 or not np.all(np.diff(machs) > 0):
-        return None
-    span = machs - machs[0]
-    smallest = float(np.diff(machs).min())
-    for parts in range(1, 9):
-        q = smallest / parts
-        cells = span / q
-        if cells[-1] <= MAX_UNIFORM_CELLS and np.all(np.abs(cells - np.round(cells)) < 1e-6):
-            return float(span[-1] / round(cells[-1]))
-    return None
-
-
 def drag_function(machs, cds):
-    """``cd(M)`` over arrays: linear between table points, held constant beyond the ends
-    (the curve of ``drag.interpolator``).
+    """``cd(M)`` over arrays: the broken line of ``drag.interpolator``, held constant beyond the ends.
 
-    The standard tables put every Mach on a 0.025 grid; re-tabulated on that even grid the same
-    broken line is found by arithmetic instead of a search, which makes the lookup ~6x faster
-    than ``np.interp`` (it was 70 % of the batch time). Uneven custom tables use ``np.interp``.
+    On the even grid of ``drag.uniform_segments`` the lookup is arithmetic, ~6x faster than
+    ``np.interp`` (which was 70 % of the batch time); uneven custom tables use ``np.interp``.
     """
-    m = np.asarray(machs, dtype=float)
-    c = np.asarray(cds, dtype=float)
-    q = _uniform_spacing(m)
-    if q is None:
+    u = _drag.uniform_segments(machs, cds)
+    if u is None:
+        m = np.asarray(machs, dtype=float)
+        c = np.asarray(cds, dtype=float)
+
         def cd_search(mach):
             return np.interp(mach, m, c)
 
         return cd_search
-    cells = int(round((m[-1] - m[0]) / q))
-    nodes = m[0] + q * np.arange(cells + 1)
-    nodes[-1] = m[-1]
-    values = np.interp(nodes, m, c)  # exact: every node lies on one segment of the broken line
-    slopes = np.diff(values) / np.diff(nodes)
-    # Cell k+1 holds segment k as intercept + slope*M; cells 0 and cells+1 hold the end values
-    # flat, so clamping the cell index is all the "held constant beyond the ends" needs.
-    slope = np.concatenate(([0.0], slopes, [0.0]))
-    intercept = np.concatenate(([values[0]], values[:-1] - slopes * nodes[:-1], [values[-1]]))
-    inv_q, shift, top = 1.0 / q, 1.0 - float(m[0]) / q, cells + 1
+    inv_q, shift, intercept, slope = u
+    intercept, slope = np.asarray(intercept), np.asarray(slope)
+    top = len(intercept) - 1
 
     def cd(mach):
         k = (mach * inv_q + shift).astype(np.intp)  # truncation = floor here: the sum is >= 0 in range

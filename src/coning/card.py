@@ -90,16 +90,18 @@ def default_ranges(probe: RangeTable, profile, out: Out, size: str) -> tuple[tup
     return tuple(k * step for k in range(1, min(n, MAX_ROWS[size]) + 1)), f"every {s} {unit} {why}"
 
 
-def build_tables(profile, out: Out, winds: tuple[float, ...], ranges=None, size: str = "page") -> CardTables:
-    """All the range tables a card shows; ``ranges`` None = :func:`default_ranges`."""
+def build_tables(profile, out: Out, winds: tuple[float, ...], ranges=None, size: str = "page",
+                 sg: float | None = None) -> CardTables:
+    """All the range tables a card shows; ``ranges`` None = :func:`default_ranges`; ``sg`` a measured
+    gyroscopic stability for the corrections (``--sg``)."""
     probe = _probe(profile, out)
     if ranges is None:
         ranges, note = default_ranges(probe, profile, out, size)
     else:
         ranges, note = tuple(ranges), "at --range"
-    base = _table.build(_no_wind(profile), ranges)
-    per_wind = tuple(WindTables(w, _table.build(_with_wind(profile, w, FROM_LEFT), ranges),
-                                _table.build(_with_wind(profile, w, FROM_RIGHT), ranges)) for w in winds)
+    base = _table.build(_no_wind(profile), ranges, sg=sg)
+    per_wind = tuple(WindTables(w, _table.build(_with_wind(profile, w, FROM_LEFT), ranges, sg=sg),
+                                _table.build(_with_wind(profile, w, FROM_RIGHT), ranges, sg=sg)) for w in winds)
     mach0 = probe.rows[0].mach if probe.rows else math.nan
     return CardTables(base=base, winds=per_wind, events=probe.events, muzzle_mach=mach0, range_note=note)
 

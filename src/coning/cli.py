@@ -314,6 +314,7 @@ def twist_cmd(
         "--target-sg", help="Sg for Miller's twist (repeatable; default 1.5, 2.0, 2.5).")] = None,
     units: UnitsOpt = None,
     fmt: FormatOpt = "table",
+    sg: SgOpt = None,
     overrides: dict = None,
 ):
     """Twist for hyper-stable flight (paper Eq 93) beside Miller's and Greenhill's rules.
@@ -328,7 +329,7 @@ def twist_cmd(
     if any(not s > 0 for s in sgs):
         raise UsageProblem("--target-sg: expected positive values")
     prof, out = _load(profile, overrides, units)
-    tr = solution.twist(prof, e=e, target_sgs=sgs)
+    tr = solution.twist(prof, e=e, target_sgs=sgs, sg=sg)
     tab, doc = views.twist(tr, prof, out)
     _emit([tab], fmt, doc)
 

@@ -105,7 +105,7 @@ def _card_format(fmt: Optional[str], out: Optional[str]) -> str:
 def register(app, profile_app) -> None:
     """Add this module's commands to the Typer apps."""
     from . import cli
-    from .cli import FormatOpt, ProfileArg, UnitsOpt
+    from .cli import FormatOpt, ProfileArg, SgOpt, UnitsOpt
 
     @app.command("card")
     @cli.with_shot_options
@@ -126,6 +126,7 @@ def register(app, profile_app) -> None:
         units: UnitsOpt = None,
         wind: Annotated[Optional[str], typer.Option("--wind", hidden=True)] = None,
         wind_from: Annotated[Optional[str], typer.Option("--wind-from", hidden=True)] = None,
+        sg: SgOpt = None,
         overrides: dict = None,
     ):
         """Printable dope card: elevation and clicks, wind holds (with spin drift and crosswind jump), transonic range.
@@ -156,7 +157,7 @@ def register(app, profile_app) -> None:
                 raise cli.UsageProblem(f"--range: {len(ranges)} rows do not fit on one {size} card (at most "
                                        f"{C.MAX_ROWS[size]}); use a larger step")
         with progress("computing the card"):
-            tables = C.build_tables(prof, view, speeds, ranges, size)
+            tables = C.build_tables(prof, view, speeds, ranges, size, sg=sg)
             card = C.layout(tables, view, size=size)
             if fmt in R.BINARY_FORMATS:
                 files.write_atomic(out, lambda fh: R.draw(card, fh, fmt), force=force)
@@ -179,6 +180,7 @@ def register(app, profile_app) -> None:
             "--range", "-r", help="START:STOP:STEP (default: 0 to the profile's last range).",
             show_default=False)] = None,
         units: UnitsOpt = None,
+        sg: SgOpt = None,
         overrides: dict = None,
     ):
         """Plot drop and windage against range, the jump and spin drift apart, and the transonic zone.
@@ -199,7 +201,7 @@ def register(app, profile_app) -> None:
         if len(ranges) < 2:
             raise cli.UsageProblem("--range: a plot needs at least two ranges, e.g. 0:1000:10")
         with progress("drawing the plot"):
-            rt = table.build(prof, ranges)
+            rt = table.build(prof, ranges, sg=sg)
             files.write_atomic(out, lambda fh: PL.draw(rt, view, fh, fmt), force=force)
         _note(f"wrote {out}")
 

@@ -40,15 +40,43 @@ def bc_si(bc_lb_in2: float) -> float:
     return bc_lb_in2 * BC_UNIT
 
 
-def interpolator(machs, cds, scale: float = 1.0):
-    """A scalar ``cd(M)``: linear between table points, held constant beyond the ends."""
-    return _interpolator(tuple(machs), tuple(cds), scale)
+MAX_UNIFORM_CELLS = 20000
 
 
-@cache
-def _interpolator(machs: tuple[float, ...], cds: tuple[float, ...], scale: float):
+def uniform_segments(machs, cds, scale: float = 1.0):
+    """The broken line through (mach, cd) on an even Mach grid, when one exists.
+
+    The standard tables put every Mach on a 0.025 grid; on the widest even grid of which every table
+    Mach is a whole multiple the same broken line is found by arithmetic instead of a search. Returns
+    (inverse spacing, shift, intercepts, slopes) with cell ``k = int(M * inv_q + shift)`` (clamped to
+    0..len-1) holding ``cd = intercept[k] + slope[k] * M``, cells 0 and len-1 flat at the end values;
+    or None for an uneven table.
+    """
     m = [float(v) for v in machs]
     c = [float(v) * scale for v in cds]
+    if len(m) < 2 or any(b <= a for a, b in zip(m, m[1:])):
+        return None
+    smallest = min(b - a for a, b in zip(m, m[1:]))
+    for parts in range(1, 9):
+        q = smallest / parts
+        cells = [(v - m[0]) / q for v in m]
+        if cells[-1] <= MAX_UNIFORM_CELLS and all(abs(x - round(x)) < 1e-6 for x in cells):
+            break
+    else:
+        return None
+    n = round(cells[-1])
+    q = (m[-1] - m[0]) / n
+    nodes = [m[0] + q * k for k in range(n + 1)]
+    nodes[-1] = m[-1]
+    seg = _segments(m, c)
+    values = [seg(x) for x in nodes]  # exact: every node lies on one segment of the broken line
+    slopes = [(values[k + 1] - values[k]) / (nodes[k + 1] - nodes[k]) for k in range(n)]
+    intercepts = [values[k] - slopes[k] * nodes[k] for k in range(n)]
+    return 1.0 / q, 1.0 - m[0] / q, [values[0], *intercepts, values[-1]], [0.0, *slopes, 0.0]
+
+
+def _segments(m: list[float], c: list[float]):
+    """``cd(M)`` by search: linear between table points, held constant beyond the ends."""
     slope = [(c[k + 1] - c[k]) / (m[k + 1] - m[k]) for k in range(len(m) - 1)]
     lo, hi, c_lo, c_hi = m[0], m[-1], c[0], c[-1]
     last = len(m) - 2
@@ -62,6 +90,30 @@ def _interpolator(machs: tuple[float, ...], cds: tuple[float, ...], scale: float
         if k > last:
             k = last
         return c[k] + slope[k] * (mach - m[k])
+
+    return cd
+
+
+def interpolator(machs, cds, scale: float = 1.0):
+    """A scalar ``cd(M)``: linear between table points, held constant beyond the ends."""
+    return _interpolator(tuple(machs), tuple(cds), scale)
+
+
+@cache
+def _interpolator(machs: tuple[float, ...], cds: tuple[float, ...], scale: float):
+    u = uniform_segments(machs, cds, scale)
+    if u is None:
+        return _segments([float(v) for v in machs], [float(v) * scale for v in cds])
+    inv_q, shift, intercept, slope = u
+    top = len(intercept) - 1
+
+    def cd(mach: float) -> float:
+        k = int(mach * inv_q + shift)
+        if k < 0:
+            k = 0
+        elif k > top:
+            k = top
+        return intercept[k] + slope[k] * mach
 
     return cd
 

@@ -280,6 +280,8 @@ class TwistResult:
     greenhill: float
     miller: tuple[tuple[float, float], ...]  # (Sg, twist m/turn)
     current: float
+    sg_current: float  # at the current twist: given (--sg) or computed
+    sg_source: str
     muzzle_velocity: float
     max_spin: float | None
     coefficients: _aero.Coefficients
@@ -299,7 +301,8 @@ class TwistResult:
         return out
 
 
-def twist(profile: Profile, *, e: float = 0.002567, target_sgs=(1.5, 2.0, 2.5)) -> TwistResult:
+def twist(profile: Profile, *, e: float = 0.002567, target_sgs=(1.5, 2.0, 2.5), sg: float | None = None
+          ) -> TwistResult:
     """Paper Eqs 93 and 95 with muzzle-Mach coefficients; Miller's and Greenhill's rules beside them."""
     from . import twist as _tw
 
@@ -317,7 +320,9 @@ def twist(profile: Profile, *, e: float = 0.002567, target_sgs=(1.5, 2.0, 2.5)) 
     n = _tw.hyper_stable_twist_cal(cs, kx_inv2, e)
     miller = tuple((sg, _tw.miller_twist(sg, b.mass, b.diameter, b.length, m.velocity, m.temperature,
                                          m.pressure)) for sg in target_sgs)
+    st = stability(profile, sg=sg)[0]
     return TwistResult(e=e, kx_inv2=kx_inv2, kx_source=kx_src, cs_alpha=cs, hyper_stable_cal=n,
                        hyper_stable=n * b.diameter, helix_deg=_tw.helix_angle_deg(n),
                        greenhill=_tw.greenhill_twist(b.diameter, b.length), miller=miller, current=r.twist,
+                       sg_current=st.sg, sg_source=st.sg_source,
                        muzzle_velocity=m.velocity, max_spin=b.max_spin, coefficients=c)

@@ -20,6 +20,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 from functools import cache
+from typing import NamedTuple
 
 from . import drag as _drag
 from .atmosphere import DENSITY_EXPONENT, LAPSE, Air, density, speed_of_sound
@@ -77,9 +78,11 @@ def wind_components(speed, wind_from, cos=math.cos, sin=math.sin):
     return -speed * cos(wind_from), -speed * sin(wind_from)
 
 
-@dataclass(frozen=True)
-class Row:
-    """One point of the trajectory, SI. ``drop`` is below the LOS, ``windage`` right of it."""
+class Row(NamedTuple):
+    """One point of the trajectory, SI. ``drop`` is below the LOS, ``windage`` right of it.
+
+    A named tuple, not a dataclass: the solver makes one per row and a frozen dataclass costs
+    several times as much to build."""
 
     range: float
     time: float
@@ -271,14 +274,16 @@ def _refine(model: _Model, x0: float, s0, m0: float, x1: float, s1, m1: float, t
     d1 = model.rates(x1, s1[1], s1[3], s1[4], s1[5])
 
     def interpolated(theta: float):
+        """(t, y, z, vx, vy, vz) at x0 + theta h; t and z, which Mach does not need, left at s0's."""
         t2, t3 = theta * theta, theta * theta * theta
-        a, b = 2 * t3 - 3 * t2 + 1, t3 - 2 * t2 + theta
-        c, d = -2 * t3 + 3 * t2, t3 - t2
-        return tuple(a * p + b * h * dp + c * q + d * h * dq for p, dp, q, dq in zip(s0, d0, s1, d1))
+        a, b = 2 * t3 - 3 * t2 + 1, (t3 - 2 * t2 + theta) * h
+        c, d = -2 * t3 + 3 * t2, (t3 - t2) * h
+        return (s0[0], a * s0[1] + b * d0[1] + c * s1[1] + d * d1[1], s0[2],
+                *(a * s0[k] + b * d0[k] + c * s1[k] + d * d1[k] for k in (3, 4, 5)))
 
     lo, m_lo, hi, m_hi = 0.0, m0, 1.0, m1
     theta = (m0 - target) / (m0 - m1)
-    for _ in range(3):  # toward the root of the interpolant: cheap arithmetic
+    for _ in range(2):  # toward the root of the interpolant: cheap arithmetic
         m = model.mach(x0 + theta * h, interpolated(theta))
         if m > target:
             lo, m_lo = theta, m
@@ -286,12 +291,12 @@ def _refine(model: _Model, x0: float, s0, m0: float, x1: float, s1, m1: float, t
             hi, m_hi = theta, m
         theta = lo + (hi - lo) * (m_lo - target) / (m_lo - m_hi)
     lo, m_lo, hi, m_hi = 0.0, m0, 1.0, m1
-    prev = None
+    prev = (theta + 1.0, m + (m1 - m0))  # the step's mean dM/dtheta seeds the secant
     s = s1
     for _ in range(30):
         s = rk4_step(model.rates, x0, s0, theta * h)
         m = model.mach(x0 + theta * h, s)
-        if abs(m - target) < 1e-10:
+        if abs(m - target) < 1e-8:  # ~1e-5 m along the range
             break
         if m > target:
             lo, m_lo = theta, m

@@ -300,6 +300,7 @@ def twist(tr, profile, out: Out) -> tuple[Tabular, dict]:
                       f"{t / d:.2f} cal", f"{tr.spin(t) * 60:,.0f} rpm at the muzzle"))
     items.append(("current twist", f"{out('small', tr.current):.2f} {out.unit('small')}/turn",
                   f"{tr.current / d:.2f} cal", f"{tr.spin(tr.current) * 60:,.0f} rpm at the muzzle"))
+    items.append(("Sg at the current twist", tr.sg_current, "", tr.sg_source))
     items += [("CLα", c.cl_alpha, "", c.sources["cl_alpha"]), ("CD0", c.cd0, "", c.sources["cd0"]),
               ("CMα", c.cm_alpha, "", c.sources["cm_alpha"]), ("CDα²", c.cd_alpha2, "", c.sources["cd_alpha2"])]
     foot = [f"twist spin rates: hyper-stable {tr.spin(tr.hyper_stable) * 60:,.0f} rpm, Greenhill "
@@ -324,6 +325,7 @@ def twist(tr, profile, out: Out) -> tuple[Tabular, dict]:
                     "spin_rpm": clean(tr.spin(t) * 60, 0)} for sg, t in tr.miller],
         "current_twist_in": clean(U.to(tr.current, "in", "length"), 3),
         "current_spin_rpm": clean(tr.spin(tr.current) * 60, 0),
+        "current_sg": clean(tr.sg_current, 4), "current_sg_source": tr.sg_source,
         "max_spin_rpm": clean(tr.max_spin * 60, 0) if tr.max_spin else None,
         "warnings": tr.warnings(),
         "coefficients": {"cl_alpha": clean(c.cl_alpha, 4), "cd0": clean(c.cd0, 4), "cm_alpha": clean(c.cm_alpha, 4),
