@@ -139,6 +139,11 @@ UnitsOpt = Annotated[Optional[str], typer.Option("--units", "-u",
                                                  help="imperial or metric (default: the profile's).")]
 SgOpt = Annotated[Optional[float], typer.Option("--sg", help="A measured gyroscopic stability; replaces the "
                                                               "computed Sg.")]
+JumpOpt = Annotated[bool, typer.Option("--jump/--no-jump", help="Add the crosswind aerodynamic jump.")]
+JumpMethodOpt = Annotated[str, typer.Option("--jump-method",
+                                            help="coning, firing-point, mccoy, mccoy-adjusted or litz.")]
+SpinDriftOpt = Annotated[bool, typer.Option("--spin-drift/--no-spin-drift", help="Add spin drift.")]
+DriftMethodOpt = Annotated[str, typer.Option("--drift-method", help="scf, coning or litz.")]
 ProfileArg = Annotated[Optional[str], typer.Argument(
     help="Bundled or user profile name, or a .toml file (default: the paper's .308 168 gr).",
     show_default=False)]
@@ -175,6 +180,13 @@ def _check_choice(value: str, choices, flag: str) -> str:
     if value not in choices:
         raise UsageProblem(f"{flag}: expected one of {', '.join(choices)}, got {value!r}")
     return value
+
+
+def check_methods(jump_method: str, drift_method: str) -> None:
+    from . import solution
+
+    _check_choice(jump_method, solution.JUMP_METHODS, "--jump-method")
+    _check_choice(drift_method, solution.SPIN_DRIFT_METHODS, "--drift-method")
 
 
 def _system(units: Optional[str], prof) -> str:
@@ -257,11 +269,10 @@ def table_cmd(
                                                   help="START:STOP:STEP, a list 100,300,600, or one range.")] = None,
     units: UnitsOpt = None,
     fmt: FormatOpt = "table",
-    jump: Annotated[bool, typer.Option("--jump/--no-jump", help="Add the crosswind aerodynamic jump.")] = True,
-    jump_method: Annotated[str, typer.Option(
-        "--jump-method", help="coning, firing-point, mccoy, mccoy-adjusted or litz.")] = "coning",
-    spin_drift: Annotated[bool, typer.Option("--spin-drift/--no-spin-drift", help="Add spin drift.")] = True,
-    drift_method: Annotated[str, typer.Option("--drift-method", help="scf, coning or litz.")] = "scf",
+    jump: JumpOpt = True,
+    jump_method: JumpMethodOpt = "coning",
+    spin_drift: SpinDriftOpt = True,
+    drift_method: DriftMethodOpt = "scf",
     sg: SgOpt = None,
     overrides: dict = None,
 ):
@@ -269,10 +280,9 @@ def table_cmd(
 
     Example: coning table m118lr-175 --range 100:1200:100 --wind 10 --wind-from 3oclock --format json
     """
-    from . import solution, table, views
+    from . import table, views
 
-    _check_choice(jump_method, solution.JUMP_METHODS, "--jump-method")
-    _check_choice(drift_method, solution.SPIN_DRIFT_METHODS, "--drift-method")
+    check_methods(jump_method, drift_method)
     prof, out = _load(profile, overrides, units)
     ranges = parse_ranges(range_, out.system, prof.table.ranges)
     rt = table.build(prof, ranges, jump=jump, jump_method=jump_method, spin_drift=spin_drift,

@@ -180,7 +180,7 @@ def _progress_wanted() -> bool:
 def register(app, profile_app) -> None:
     """Add this module's commands to the Typer apps."""
     from . import cli
-    from .cli import FormatOpt, ProfileArg, SgOpt, UnitsOpt
+    from .cli import DriftMethodOpt, FormatOpt, JumpMethodOpt, JumpOpt, ProfileArg, SgOpt, SpinDriftOpt, UnitsOpt
 
     def sd_option(name: str):
         return Annotated[Optional[str], typer.Option("--" + name.replace("_", "-"), help=_SD_HELP[name],
@@ -209,11 +209,10 @@ def register(app, profile_app) -> None:
                                               help="Rerun each error source alone for its share.")] = True,
         units: UnitsOpt = None,
         fmt: FormatOpt = "table",
-        jump: Annotated[bool, typer.Option("--jump/--no-jump", help="Add the crosswind aerodynamic jump.")] = True,
-        jump_method: Annotated[str, typer.Option(
-            "--jump-method", help="coning, firing-point, mccoy, mccoy-adjusted or litz.")] = "coning",
-        spin_drift: Annotated[bool, typer.Option("--spin-drift/--no-spin-drift", help="Add spin drift.")] = True,
-        drift_method: Annotated[str, typer.Option("--drift-method", help="scf, coning or litz.")] = "scf",
+        jump: JumpOpt = True,
+        jump_method: JumpMethodOpt = "coning",
+        spin_drift: SpinDriftOpt = True,
+        drift_method: DriftMethodOpt = "scf",
         sg: SgOpt = None,
         overrides: dict = None,
     ):
@@ -226,10 +225,8 @@ def register(app, profile_app) -> None:
         Example: coning montecarlo --range 800yd --shots 100000 --mv-sd 10 --wind-sd 2 --target 12x18in --seed 1
         """
         from . import montecarlo as M
-        from . import solution
 
-        cli._check_choice(jump_method, solution.JUMP_METHODS, "--jump-method")
-        cli._check_choice(drift_method, solution.SPIN_DRIFT_METHODS, "--drift-method")
+        cli.check_methods(jump_method, drift_method)
         if shots < 1 or shots > MAX_SHOTS:
             raise cli.UsageProblem(f"--shots: expected 1 to {MAX_SHOTS:,}, got {shots}")
         if seed is not None and seed < 0:
