@@ -196,9 +196,16 @@ def test_good_minimal_profile(coning, tmp_path):
     f = write(tmp_path, GOOD)
     p = coning("table", f, "--format", "json")
     assert p.returncode == 0, p.stderr
-    # Without geometry or measured aero data the corrections say why they are missing.
+    # Without geometry or measured aero data the corrections fall back to Litz's rules, which need only
+    # Miller's Sg, and say why.
     doc = json.loads(p.stdout)
-    assert not doc["corrections"]["spin_drift"]["applied"]
+    assert doc["corrections"]["spin_drift"]["applied"] and doc["corrections"]["spin_drift"]["method"] == "litz"
+    assert doc["sg"] == pytest.approx(1.695, abs=0.001)
+    assert any("[bullet.geometry]" in n for n in doc["notes"])
+    windy = json.loads(coning("table", f, "--wind", "10", "--wind-from", "9oclock", "--format", "json").stdout)
+    assert windy["corrections"]["jump"]["method"] == "litz"
+    assert windy["corrections"]["jump"]["angle_moa"] == pytest.approx(
+        -(0.01 * 1.695 - 0.0024 * 3.98 + 0.032) * 10, abs=0.002)
 
 
 def test_invalid_toml(coning, tmp_path):

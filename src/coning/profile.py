@@ -420,7 +420,8 @@ def parse_profile(data: dict, source: str, origins: dict[str, str] | None = None
         except U.UnitError as exc:
             r.problem("wind.from", str(exc))
     elif speed:
-        r.problem("wind.from", 'missing: a wind speed needs a direction, e.g. from = "9 oclock"')
+        hint = " (or --wind-from 9oclock)" if "wind.speed" in r.origins else ""
+        r.problem("wind.from", f'missing: a wind speed needs a direction, e.g. from = "9 oclock"{hint}')
     wind = Wind(speed=speed or 0.0, direction=direction)
 
     t = data.get("table", {})

@@ -57,6 +57,13 @@ def muzzle(profile: Profile) -> Muzzle:
                   speed_of_sound=a, temperature=profile.air.temperature, pressure=profile.air.pressure)
 
 
+def miller_sg(profile: Profile) -> float:
+    """Miller's Sg at the muzzle: needs only weight, diameter, length, twist and the air."""
+    m, b = muzzle(profile), profile.bullet
+    return _aero.miller_sg(b.mass, b.diameter, b.length, profile.rifle.twist, m.velocity, m.temperature,
+                           m.pressure)
+
+
 def model(profile: Profile) -> _aero.AeroModel:
     m = muzzle(profile)
     return _aero.build(profile.bullet, profile.rifle.twist, m.velocity, m.rho, m.temperature, m.pressure,

@@ -11,6 +11,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
+from . import drift as _drift
 from . import jump as _jump
 from . import solution as _sol
 from . import trajectory as _traj
@@ -73,18 +74,28 @@ def build(profile: Profile, ranges=None, *, jump: bool = True, jump_method: str 
     traj = _traj.solve(sh, ranges, elevation)
     notes: list[str] = []
     stab = None
+    litz_sg = None  # Litz's rules need only Sg: the fallback when the aerodynamics are unknown
     need_aero = (jump and profile.wind.speed > 0) or spin_drift
     if need_aero:
         try:
             stab = _sol.stability(profile, sg=sg)[0]
-        except (AeroInputError, ValueError) as exc:
+        except AeroInputError as exc:
+            litz_sg = sg if sg is not None else _sol.miller_sg(profile)
+            how = "given" if sg is not None else "by Miller's rule"
+            notes.append(f"{exc}; meanwhile the corrections use Litz's rules with Sg {litz_sg:.3f} {how}")
+        except ValueError as exc:
             notes.append(f"corrections not applied: {exc}")
+    crosswind = _jump.crosswind_component(profile.wind.speed, profile.wind.direction)
 
     jump_angle = 0.0
     jc = Correction("crosswind jump", False, None, "off (--no-jump)")
     if jump:
         if profile.wind.speed == 0:
             jc = Correction("crosswind jump", False, jump_method, "no wind")
+        elif stab is None and litz_sg is not None:
+            jump_angle = _jump.litz_jump(crosswind, litz_sg, profile.bullet.length_cal, profile.rifle.twist_sign)
+            jc = Correction("crosswind jump", True, "litz", "Litz's rule (the aerodynamic data for the "
+                            f"{jump_method} method are missing)", angle=jump_angle)
         elif stab is None:
             jc = Correction("crosswind jump", False, jump_method, "aerodynamic data missing")
         else:
@@ -98,7 +109,12 @@ def build(profile: Profile, ranges=None, *, jump: bool = True, jump_method: str 
     drift_by_range: dict[float, float] = {}
     dc = Correction("spin drift", False, None, "off (--no-spin-drift)")
     if spin_drift:
-        if stab is None:
+        if stab is None and litz_sg is not None:
+            drift_by_range = {r.range: profile.rifle.twist_sign * _drift.litz_drift(litz_sg, r.time)
+                              for r in traj.rows}
+            dc = Correction("spin drift", True, "litz", "Litz 1.25 (Sg + 1.2) TOF^1.83 (the aerodynamic data "
+                            f"for the {drift_method} method are missing)")
+        elif stab is None:
             dc = Correction("spin drift", False, drift_method, "aerodynamic data missing")
         else:
             dr = _sol.drift(profile, ranges, stab=stab, elevation=elevation)
@@ -127,5 +143,5 @@ def build(profile: Profile, ranges=None, *, jump: bool = True, jump_method: str 
         jc = Correction(jc.name, jc.applied, jc.method, jc.detail, rows[-1].jump, jc.angle)
         dc = Correction(dc.name, dc.applied, dc.method, dc.detail, rows[-1].spin_drift, dc.angle)
     return RangeTable(profile=profile, elevation=elevation, rows=tuple(rows), events=traj.events, jump=jc,
-                      spin_drift=dc, sg=stab.sg if stab else None, notes=tuple(notes),
+                      spin_drift=dc, sg=stab.sg if stab else litz_sg, notes=tuple(notes),
                       sources=dict(stab.sources) if stab else {})
