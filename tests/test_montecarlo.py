@@ -48,6 +48,21 @@ def test_no_uncertainty_lands_on_the_aim_point(prof):
     assert res.sources == ()
 
 
+def test_no_uncertainty_lands_on_the_aim_point_with_the_litz_fallback():
+    """A profile with no aerodynamic data: the table holds Litz's corrections, so must every shot."""
+    source, text = P.read_text(None)
+    data = P.decode(source, text)
+    for key in ("geometry", "inertia", "aero"):
+        del data["bullet"][key]
+    bare = P.parse_profile(data, source)
+    assert bare.bullet.geometry is None and bare.bullet.inertia is None and bare.bullet.aero is None
+    pr = problem(bare, target=M.Target(0.01 * INCH, 0.01 * INCH, True))
+    assert [c.method for c in pr.corrections] == ["litz", "litz"]
+    t = M.simulate(pr, 200, seed=1).total
+    assert t.hit_probability == 1.0
+    assert abs(t.mean_vertical) < 1e-6 and abs(t.mean_horizontal) < 1e-6, (t.mean_vertical, t.mean_horizontal)
+
+
 @pytest.mark.parametrize("wind_mph", [7.0, 13.0])
 def test_a_wind_error_moves_the_impact_as_the_table_says(prof, wind_mph):
     """A shot in a 7 or 13 mph wind, holding for the profile's 10 mph: it lands where the two range

@@ -135,45 +135,42 @@ def prepare(profile: Profile, distance: float, uncertainty: Uncertainty, target:
             sg: float | None = None) -> Problem:
     """The nominal ``coning table`` solution at ``distance`` and the corrections tabulated over the spread
     of crosswinds and distances the shots will see (each value from ``solution.jump``/``solution.drift``)."""
-    rt = _table.build(profile, [distance], jump=jump, jump_method=jump_method, spin_drift=spin_drift,
-                      drift_method=drift_method, sg=sg)
+    corr = _table.corrections(profile, jump=jump, jump_method=jump_method, spin_drift=spin_drift,
+                              drift_method=drift_method, sg=sg)
+    rt = _table.build(profile, [distance], corr=corr)
     row = rt.rows[0]
     base = _sol.shot(profile)
-    stab = None
-    if jump or spin_drift:
-        try:
-            stab = _sol.stability(profile, sg=sg)[0]
-        except ValueError:  # aerodynamic data missing: the table says so, and so do we
-            stab = None
 
     # Jump against the crosswind (toward the right): it depends on the wind through that alone.
     speed = abs(profile.wind.speed) + _SPAN * uncertainty.wind_speed
     nominal_cw = float(_traj.wind_components(profile.wind.speed, profile.wind.direction)[1])
     cws = np.unique(np.concatenate([np.linspace(-speed, speed, _GRID), [nominal_cw, 0.0]]))
     angles = np.zeros_like(cws)
-    jump_on = jump and stab is not None and (rt.jump.applied or profile.wind.speed == 0)
-    if jump_on:
+    jump_on, jc = False, rt.jump
+    detail, method = "", corr.jump_method
+    if jump and np.any(cws != 0):
+        jump_on = True
         for k, cw in enumerate(cws):
             if cw == 0:
                 continue
-            jr = _sol.jump(profile, abs(cw), 1.5 * math.pi if cw > 0 else 0.5 * math.pi, stab=stab)
-            angles[k] = jr.angle(jump_method)
-        if not np.all(np.isfinite(angles)):
+            angle, detail, method = corr.jump_angle(abs(cw), 1.5 * math.pi if cw > 0 else 0.5 * math.pi)
+            if angle is None:
+                jump_on = False
+                break
+            angles[k] = angle
+        if not jump_on:
             angles[:] = 0.0
-            jump_on = False
-    jc = rt.jump
-    if jump_on and not jc.applied:  # no nominal wind, but the sampled winds do jump the bullet
-        jc = replace(jc, applied=True, detail=f"{jump_method} method, for each shot's crosswind")
+        elif not jc.applied:  # no nominal wind, but the sampled winds do jump the bullet
+            jc = replace(jc, applied=True, method=method, detail=f"{detail}, for each shot's crosswind")
 
     lo = max(0.1 * distance, distance - _SPAN * uncertainty.range)
     ranges = np.unique(np.concatenate([np.linspace(lo, distance + _SPAN * uncertainty.range, _GRID), [distance]]))
     if uncertainty.range == 0:
         ranges = np.array([distance])
     drift = np.zeros_like(ranges)
-    if spin_drift and rt.spin_drift.applied and stab is not None:
-        dr = _sol.drift(profile, [float(r) for r in ranges], stab=stab, elevation=rt.elevation)
-        by_range = {r.range: dr.value(r, drift_method) for r in dr.rows}
-        drift = np.array([by_range[float(r)] for r in ranges], dtype=float)
+    values, _, _ = corr.drift_at([float(r) for r in ranges], rt.elevation)
+    if values is not None:
+        drift = np.array([values[float(r)] for r in ranges], dtype=float)
     per_rad = np.array([_jump.impact_offset(1.0, float(r)) for r in ranges])  # linear in the angle
     return Problem(profile=profile, distance=distance, uncertainty=uncertainty, target=target, base=base,
                    zero=rt.elevation, hold_elevation=row.elevation, hold_windage=row.windage_dial, nominal=row,
