@@ -164,3 +164,10 @@ def test_field_examples_run(coning, tmp_path, path):
     example = re.search(r"^  Example: (coning .*)$", coning(*path, "--help").stdout, re.M).group(1)
     p = coning(*shlex.split(example)[1:])
     assert p.returncode == 0, (example, p.stderr)
+
+
+def test_terminal_tables_keep_bracketed_key_names(tmp_path):
+    """Rich must not read "[bullet.aero]" in a source column as markup and drop it."""
+    rc, tty, _ = _in_pty(["stability"], _env(tmp_path), "stdout", tmp_path)
+    assert rc == 0 and "┃" in tty
+    assert "[bullet.aero]" in tty and "[bullet.inertia]" in tty

@@ -18,6 +18,7 @@ from functools import cache
 
 from . import drag as _drag
 from .profile import AeroTable, Bullet, Geometry
+from .units import FOOT, GRAIN, INCH, INHG
 
 KX_INV2_DEFAULT = 9.00  # kx^-2 = m d^2 / Ix for a typical bullet (THEORY.md §6)
 
@@ -76,6 +77,9 @@ def full_nose_length(g: Geometry) -> float:
     (calibers)."""
     one_m = 1.0 - g.meplat_diameter
     r_t = (g.ogive_length**2 + (one_m / 2.0) ** 2) / one_m
+    if not r_t >= 0.25:
+        raise AeroInputError("the ogive is too short for its meplat: check bullet.geometry.ogive_length and "
+                             "bullet.geometry.meplat_diameter (calibers)")
     return g.rtr * math.sqrt(r_t - 0.25) + (1.0 - g.rtr) * g.ogive_length / one_m
 
 
@@ -86,7 +90,11 @@ def inertia_ratio_estimate(g: Geometry, mass: float, diameter: float, length_cal
     ``Iy/Ix = (W/W_calc)^0.894 F1 / (30 (1 - 4h/5))``."""
     lfn = full_nose_length(g)
     ll = length_cal - g.ogive_length + lfn
-    h = lfn / ll
+    h = lfn / ll if ll > 0 else math.inf
+    if not (h < 1.25 and ll > 0):  # beyond this the estimate's volume and F1 lose their meaning
+        raise AeroInputError(f"the geometry does not fit the bullet: its nose ({lfn:.2f} cal) is too long for "
+                             f"bullet.length ({length_cal:.2f} cal); check bullet.length and "
+                             "bullet.geometry.ogive_length")
     w_calc = math.pi / 4.0 * g.average_density * diameter**3 * ll * (1.0 - 2.0 * h / 3.0)
     f1 = 15.0 - 12.0 * h + ll**2 * (60.0 - 160.0 * h + 180.0 * h**2 - 96.0 * h**3 + 19.0 * h**4) / (3.0 - 2.0 * h)
     return (mass / w_calc) ** 0.894 * f1 / (30.0 * (1.0 - 4.0 * h / 5.0))
@@ -116,14 +124,14 @@ def miller_sg(mass: float, diameter: float, length: float, twist: float, velocit
     """Miller's rule (Precision Shooting, March 2005), SI in:
     ``Sg = 30 m / (t^2 d^3 l (1 + l^2))`` (m gr, d in, t and l in calibers)
     ``x (V/2800)^(1/3) x ((T_F + 460)/519) (29.92/P_inHg)``."""
-    m_gr = mass / 6.479891e-5
-    d_in = diameter / 0.0254
+    m_gr = mass / GRAIN
+    d_in = diameter / INCH
     t_cal = twist / diameter
     l_cal = length / diameter
     sg = 30.0 * m_gr / (t_cal**2 * d_in**3 * l_cal * (1.0 + l_cal**2))
-    v_fps = velocity / 0.3048
+    v_fps = velocity / FOOT
     t_f = (temperature - 273.15) * 9.0 / 5.0 + 32.0
-    p_inhg = pressure / 3386.389
+    p_inhg = pressure / INHG
     return sg * (v_fps / 2800.0) ** (1.0 / 3.0) * ((t_f + 460.0) / 519.0) * (29.92 / p_inhg)
 
 

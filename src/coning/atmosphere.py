@@ -20,7 +20,6 @@ EARTH_RADIUS = 6356766.0  # m, for geopotential altitude
 TROPOPAUSE = 11000.0  # m geopotential
 PRESSURE_EXPONENT = G0 / (LAPSE * R_AIR)  # 5.25588
 DENSITY_EXPONENT = PRESSURE_EXPONENT - 1.0  # 4.25588
-INHG = 3386.389
 
 
 @dataclass(frozen=True)

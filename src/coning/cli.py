@@ -14,7 +14,7 @@ import typer
 
 from . import __version__
 from . import units as U
-from .profile import ProfileError
+from .profile import ProfileError, twist_text
 
 app = typer.Typer(
     name="coning", rich_markup_mode=None, add_completion=True, no_args_is_help=True,
@@ -121,7 +121,7 @@ def overrides_from(values: dict[str, Optional[str]], system: str) -> dict[str, t
         elif kind == "direction":
             value = raw
         else:
-            text = raw.strip().removeprefix("1:") if name == "twist" else raw  # "1:10" is 10 per turn
+            text = twist_text(raw) if name == "twist" else raw  # "1:10" is 10 per turn
             value = f"{text} {default}" if _bare_number(text) else text
             try:
                 flag_quantity(text, name, system)
@@ -137,8 +137,17 @@ def overrides_from(values: dict[str, Optional[str]], system: str) -> dict[str, t
 FormatOpt = Annotated[str, typer.Option("--format", "-f", help="table, csv, json or markdown.")]
 UnitsOpt = Annotated[Optional[str], typer.Option("--units", "-u",
                                                  help="imperial or metric (default: the profile's).")]
-SgOpt = Annotated[Optional[float], typer.Option("--sg", help="A measured gyroscopic stability; replaces the "
-                                                              "computed Sg.")]
+def _positive_finite(flag: str):
+    def check(value: Optional[float]) -> Optional[float]:
+        if value is not None and not (math.isfinite(value) and value > 0):
+            raise UsageProblem(f"{flag}: expected a finite number above 0, got {value!r}")
+        return value
+
+    return check
+
+
+SgOpt = Annotated[Optional[float], typer.Option("--sg", callback=_positive_finite("--sg"),
+                                                help="A measured gyroscopic stability; replaces the computed Sg.")]
 JumpOpt = Annotated[bool, typer.Option("--jump/--no-jump", help="Add the crosswind aerodynamic jump.")]
 JumpMethodOpt = Annotated[str, typer.Option("--jump-method",
                                             help="coning, firing-point, mccoy, mccoy-adjusted or litz.")]
@@ -333,11 +342,11 @@ def twist_cmd(
     """
     from . import solution, views
 
-    if not e > 0:
+    if not (math.isfinite(e) and e > 0):
         raise UsageProblem(f"--e: expected a positive efficiency, got {e!r}")
     sgs = tuple(target_sg) if target_sg else (1.5, 2.0, 2.5)
-    if any(not s > 0 for s in sgs):
-        raise UsageProblem("--target-sg: expected positive values")
+    if any(not (math.isfinite(s) and s > 0) for s in sgs):
+        raise UsageProblem("--target-sg: expected finite values above 0")
     prof, out = _load(profile, overrides, units)
     tr = solution.twist(prof, e=e, target_sgs=sgs, sg=sg)
     tab, doc = views.twist(tr, prof, out)
@@ -513,6 +522,8 @@ def main(argv: Optional[list[str]] = None) -> int:
         return 0
     except ValueError as exc:  # an impossible physical state found by the physics (e.g. Sg <= 1)
         _fail(str(exc))
+    except ArithmeticError as exc:  # an input so extreme that the arithmetic overflows
+        _fail(f"the inputs lead to a numerical overflow ({exc}); check the magnitudes of the values given")
     return 2
 
 

@@ -27,11 +27,9 @@ _SD_HELP = {
 
 
 def _bare_number(text: str) -> bool:
-    try:
-        float(text)
-        return True
-    except ValueError:
-        return False
+    from .cli import _bare_number as bare
+
+    return bare(text)
 
 
 def _quantity(text: str, dimension: str, default_unit: str, flag: str) -> float:

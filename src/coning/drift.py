@@ -14,12 +14,12 @@ import math
 from dataclasses import dataclass
 
 from . import aero as _aero
-from .stability import spin_history, stability_ratio
+from .stability import epicyclic_frequencies, spin_history, stability_ratio
+from .units import FOOT, G0, INCH, LB
 
-G = 9.80665
-V_2600FPS = 2600 * 0.3048
-INCH = 0.0254
-BC_UNIT = 0.45359237 / INCH**2
+G = G0
+V_2600FPS = 2600 * FOOT
+BC_UNIT = LB / INCH**2  # kg/m^2 per lb/in^2
 
 
 def classic_yaw_of_repose(g: float, f2: float, velocity: float) -> float:
@@ -79,7 +79,7 @@ def firing_point_scf(*, v0: float, v_t: float, t_ss: float, diameter: float, twi
     cl0 = cl_alpha_muzzle * math.sqrt(0.2720 / (bc_g7 / BC_UNIT))
     cl = cl0 * math.exp(-0.3711 * (v0 / V_2600FPS) ** 2 * (1.430 / t_ss))
     scf = 0.388132 * qts * beta * cl / (mass * g)
-    f2 = v0 / twist / iy_over_ix / (ratio + 1.0)
+    _, f2 = epicyclic_frequencies(v0 / twist, 1.0, iy_over_ix, sg)
     return FiringPointScF(t_ss=t_ss, v_t=v_t, k_v=k_v, k_omega=k_w, s=s, iy_over_ix=iy_over_ix, ratio=ratio,
                           f2=f2, yaw_of_repose=beta, qts=qts, cl0=cl0, cl=cl, scf=scf, bc_g7=bc_g7)
 
@@ -120,10 +120,9 @@ def coning_integration(times, velocities, machs, densities, model: _aero.AeroMod
     for t, v, m, rho, p in zip(times, velocities, machs, densities, spins):
         c = model.at(m)
         sg = _aero.linear_sg(c.ix, c.iy, p, rho, area, b.diameter, v, c.cm_alpha) * sg_scale
-        ratio = stability_ratio(sg)
-        f2 = c.ix / c.iy * p / (ratio + 1.0)
+        f1, f2 = epicyclic_frequencies(p, c.ix, c.iy, sg)
         beta = adjusted_yaw_of_repose(g, f2, v)
-        beta_c = mccoy_yaw_of_repose(g, ratio * f2, f2, v)
+        beta_c = mccoy_yaw_of_repose(g, f1, f2, v)
         lift_per_rad = 0.5 * rho * v * v * area * c.cl_alpha / b.mass
         acc, acc_c = lift_per_rad * beta, lift_per_rad * beta_c
         if prev is not None:

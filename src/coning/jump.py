@@ -12,7 +12,9 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-ESTABLISHMENT_DISTANCE = 9.144  # m (10 yd): the jump is established within about the first 10 yd
+from .units import MILE, MOA, YARD
+
+ESTABLISHMENT_DISTANCE = 10 * YARD  # the jump is established within about the first 10 yd
 
 
 def crosswind_component(wind_speed: float, wind_from: float) -> float:
@@ -76,7 +78,7 @@ def mccoy_jump(crosswind: float, velocity: float, kx2: float, cl_alpha: float, c
     return -twist_sign * kx2 * (cl_alpha / cm_alpha) * (2.0 * math.pi / twist_cal) * (crosswind / velocity)
 
 
-LITZ_MOA_PER_MPH = 0.000290888208665722 / 0.44704  # 1 MOA in rad, per mph in m/s
+LITZ_MOA_PER_MPH = MOA / (MILE / 3600.0)  # rad of jump per m/s of crosswind, for 1 MOA per mph
 
 
 def litz_jump(crosswind: float, sg: float, length_cal: float, twist_sign: int) -> float:

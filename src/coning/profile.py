@@ -22,6 +22,7 @@ from .drag import STANDARD_MODELS, bc_si
 
 SCHEMA_VERSION = 1
 DEFAULT_PROFILE = "paper-308-168"
+MAX_MUZZLE_VELOCITY = 2000.0  # m/s (6562 ft/s): above any small arm; the drag tables stop at Mach 5
 AERO_COLUMNS = ("cd0", "cl_alpha", "cm_alpha", "cd_alpha2", "cmq_cmad", "clp", "cmpa", "cnpa")
 
 
@@ -248,7 +249,7 @@ _EXAMPLES = {"weight": '"168 gr"', "diameter": '"0.308 in"', "length": '"1.226 i
 _MAY_BE_ZERO = ("meplat_diameter", "boattail_length")  # a pointed or flat-based bullet
 
 
-def _twist_text(v: Any) -> Any:
+def twist_text(v: Any) -> Any:
     """Accept the gunsmith's "1:12 in" and "1 in 12 in" forms as a length per turn."""
     if isinstance(v, str):
         s = v.strip()
@@ -330,6 +331,12 @@ def parse_profile(data: dict, source: str, origins: dict[str, str] | None = None
         elif all(v is not None for v in vals.values()) and dens is not None:
             if vals["meplat_diameter"] >= 1:
                 r.problem("bullet.geometry.meplat_diameter", "must be below 1 caliber")
+            elif vals["base_diameter"] > 1:
+                r.problem("bullet.geometry.base_diameter", "must not exceed 1 caliber")
+            elif length and diameter and vals["ogive_length"] + vals["boattail_length"] >= length / diameter:
+                r.problem("bullet.geometry.ogive_length", f"ogive ({vals['ogive_length']:g} cal) plus boat tail "
+                          f"({vals['boattail_length']:g} cal) must be shorter than the bullet "
+                          f"({length / diameter:.2f} cal = bullet.length / bullet.diameter)")
             else:
                 geometry = Geometry(average_density=dens, **vals)
 
@@ -371,10 +378,14 @@ def parse_profile(data: dict, source: str, origins: dict[str, str] | None = None
 
     rf = _require(r, data, "rifle")
     mv = r.quantity(rf, "muzzle_velocity", "rifle.", "velocity", sign="positive")
+    if mv is not None and mv > MAX_MUZZLE_VELOCITY:
+        r.problem("rifle.muzzle_velocity", f"{rf['muzzle_velocity']!r} is beyond any firearm (the solver takes up "
+                  f"to {MAX_MUZZLE_VELOCITY:.0f} m/s)")
+        mv = None
     twist_v = None
     if "twist" in rf:
         try:
-            twist_v = U.parse(_twist_text(rf["twist"]), "length")
+            twist_v = U.parse(twist_text(rf["twist"]), "length")
         except U.UnitError:
             twist_v = r.quantity(rf, "twist", "rifle.", "length")  # reports the user's own text
         else:

@@ -139,14 +139,16 @@ def use_rich(stream=None) -> bool:
 def print_rich(tabs: list[Tabular]) -> None:
     from rich.console import Console
     from rich.table import Table
+    from rich.text import Text
 
     console = Console()
-    for tab in tabs:
-        t = Table(caption="\n".join(tab.footer) or None, caption_justify="left", header_style="bold")
+    for tab in tabs:  # Text, not str: "[bullet.aero]" is data here, not rich markup
+        t = Table(caption=Text("\n".join(tab.footer)) if tab.footer else None, caption_justify="left",
+                  header_style="bold")
         for c in tab.columns:
-            t.add_column(c.header, justify=c.align)
+            t.add_column(Text(c.header), justify=c.align)
         for r in tab.rows:
-            t.add_row(*[_text(r.get(c.key), c.digits) for c in tab.columns])
+            t.add_row(*[Text(_text(r.get(c.key), c.digits)) for c in tab.columns])
         if tab.title:
             console.print(tab.title, style="bold", highlight=False, markup=False)
         for s in tab.subtitle:

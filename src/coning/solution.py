@@ -145,9 +145,8 @@ def jump(profile: Profile, wind_speed: float, wind_from: float, *, sg: float | N
         note = "needs [bullet.geometry] (the firing-point variant uses the geometry estimates)"
     else:
         ratio = _aero.inertia_ratio_estimate(g, b.mass, b.diameter, b.length_cal)
-        f1f2 = m.spin / ratio
-        f2 = f1f2 / (st.ratio + 1.0)
-        tn = 1.0 / (f1f2 - 2.0 * f2)
+        f1, f2 = _stab.epicyclic_frequencies(m.spin, 1.0, ratio, st.sg)
+        tn = 1.0 / (f1 - f2)
         cla = _aero.lift_slope_estimate(g, m.mach)
         cda2 = _aero.yaw_drag_estimate(g, b.length_cal, m.mach, cla)
         fp = _jump.firing_point_jump(cw, m.velocity, b.mass, st.ratio, tn, st.qs, cla,
@@ -242,9 +241,9 @@ def drift(profile: Profile, ranges, *, sg: float | None = None, stab: _stab.Stab
     dense = list(traj.dense)
     airs = [_traj.air_along(sh, row) for row in dense]
     speeds = [row.mach * a for row, (_, a) in zip(dense, airs)]
+    # A given (measured) muzzle Sg rescales linear theory's Sg(t); 1 when Sg is the model's own.
     scale = st.sg / _aero.linear_sg(st.coefficients.ix, st.coefficients.iy, m.spin, m.rho,
-                                    math.pi * b.diameter**2 / 4, b.diameter, m.velocity,
-                                    mdl.at(m.mach).cm_alpha) if sg is not None else 1.0
+                                    math.pi * b.diameter**2 / 4, b.diameter, m.velocity, st.coefficients.cm_alpha)
     samples, coning_note = None, "Eqs 66-69 with the adjusted-classic yaw of repose"
     try:
         samples = _drift.coning_integration([row.time for row in dense], speeds, [row.mach for row in dense],
@@ -327,9 +326,10 @@ def twist(profile: Profile, *, e: float = 0.002567, target_sgs=(1.5, 2.0, 2.5), 
     n = _tw.hyper_stable_twist_cal(cs, kx_inv2, e)
     miller = tuple((sg, _tw.miller_twist(sg, b.mass, b.diameter, b.length, m.velocity, m.temperature,
                                          m.pressure)) for sg in target_sgs)
-    st = stability(profile, sg=sg)[0]
+    sg_now, sg_src, _, _ = _stab.choose_sg(model(profile), c, velocity=m.velocity, spin=m.spin, rho=m.rho,
+                                           temperature=m.temperature, pressure=m.pressure, sg_override=sg)
     return TwistResult(e=e, kx_inv2=kx_inv2, kx_source=kx_src, cs_alpha=cs, hyper_stable_cal=n,
                        hyper_stable=n * b.diameter, helix_deg=_tw.helix_angle_deg(n),
                        greenhill=_tw.greenhill_twist(b.diameter, b.length), miller=miller, current=r.twist,
-                       sg_current=st.sg, sg_source=st.sg_source,
+                       sg_current=sg_now, sg_source=sg_src + ("; unstable: Sg <= 1" if sg_now <= 1 else ""),
                        muzzle_velocity=m.velocity, max_spin=b.max_spin, coefficients=c)

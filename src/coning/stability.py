@@ -133,6 +133,23 @@ class Stability:
     sources: dict[str, str] = field(default_factory=dict)
 
 
+def choose_sg(model: AeroModel, c: Coefficients, *, velocity: float, spin: float, rho: float, temperature: float,
+              pressure: float, sg_override: float | None = None) -> tuple[float, str, float, float | None]:
+    """(Sg, its source, Miller's Sg, linear-theory Sg or None): a given Sg first, then linear theory when
+    CMα is measured, else Miller's rule (with its velocity and atmosphere corrections)."""
+    b = model.bullet
+    sg_m = _aero.miller_sg(b.mass, b.diameter, b.length, velocity / spin, velocity, temperature, pressure)
+    sg_lin = None
+    if c.sources.get("cm_alpha") == _aero.SRC_MEASURED:
+        sg_lin = _aero.linear_sg(c.ix, c.iy, spin, rho, math.pi * b.diameter**2 / 4.0, b.diameter, velocity,
+                                 c.cm_alpha)
+    if sg_override is not None:
+        return sg_override, "given (--sg)", sg_m, sg_lin
+    if sg_lin is not None:
+        return sg_lin, "linear theory (measured CMα and inertias)", sg_m, sg_lin
+    return sg_m, "Miller's rule", sg_m, sg_lin
+
+
 def analyse(model: AeroModel, *, velocity: float, mach: float, spin: float, rho: float, temperature: float,
             pressure: float, sg_override: float | None = None, coning_angle: float = math.radians(0.1)
             ) -> Stability:
@@ -144,17 +161,8 @@ def analyse(model: AeroModel, *, velocity: float, mach: float, spin: float, rho:
     b = model.bullet
     c = model.at(mach)
     area = math.pi * b.diameter**2 / 4.0
-    twist_eff = velocity / spin
-    sg_m = _aero.miller_sg(b.mass, b.diameter, b.length, twist_eff, velocity, temperature, pressure)
-    sg_lin = None
-    if c.sources.get("cm_alpha") == _aero.SRC_MEASURED:
-        sg_lin = _aero.linear_sg(c.ix, c.iy, spin, rho, area, b.diameter, velocity, c.cm_alpha)
-    if sg_override is not None:
-        sg, sg_src = sg_override, "given (--sg)"
-    elif sg_lin is not None:
-        sg, sg_src = sg_lin, "linear theory (measured CMα and inertias)"
-    else:
-        sg, sg_src = sg_m, "Miller's rule"
+    sg, sg_src, sg_m, sg_lin = choose_sg(model, c, velocity=velocity, spin=spin, rho=rho, temperature=temperature,
+                                         pressure=pressure, sg_override=sg_override)
     if sg <= 1.0:
         raise ValueError(f"the bullet is gyroscopically unstable here (Sg = {sg:.3f} by {sg_src}): "
                          "no coning quantities exist; use a faster twist")
