@@ -318,7 +318,12 @@ def stability_cmd(
     from . import solution, views
 
     prof, out = _load(profile, overrides, units)
-    at_range = parse_ranges(at, out.system, ())[0] if at else None
+    at_ranges = parse_ranges(at, out.system, ()) if at else ()
+    if len(at_ranges) > 1:
+        raise UsageProblem(f"--at: expected one range, got {at!r}")
+    at_range = at_ranges[0] if at_ranges else None
+    if not 0 < coning_angle < 90:
+        raise UsageProblem(f"--coning-angle: expected degrees between 0 and 90, got {coning_angle!r}")
     st, row = solution.stability(prof, sg=sg, at_range=at_range, coning_angle=math.radians(coning_angle))
     tab, doc = views.stability(st, row, prof, out)
     _emit([tab], fmt, doc)
@@ -509,7 +514,7 @@ def main(argv: Optional[list[str]] = None) -> int:
     except typer_exc.Exit as exc:
         return exc.exit_code
     except click_exc.UsageError as exc:
-        hint = f" (see 'coning {exc.ctx.info_name if exc.ctx and exc.ctx.parent else ''} --help')".replace("  ", " ")
+        hint = f" (see '{exc.ctx.command_path} --help')" if exc.ctx else ""
         _fail(exc.format_message() + hint)
     except RangeNotReached as exc:
         _fail(_not_reached(exc))

@@ -387,13 +387,16 @@ def jump(results, ranges, profile, out: Out) -> tuple[list[Tabular], dict]:
     first = results[0].coning
     foot = [sign_note,
             f"intermediates: γ0 = W/V per row; R {st.ratio:.4f}, N {first.cycles}, T_N {st.tn * 1e3:.4f} ms, "
-            f"q·S {st.qs / U.LBF:.4f} lb, Sg {st.sg:.4f} ({st.sg_source})",
+            f"q·S {st.qs / U.LBF if out.imperial else st.qs:.4f} {'lb' if out.imperial else 'N'}, "
+            f"Sg {st.sg:.4f} ({st.sg_source})",
             f"per row: " + "; ".join(f"{clock_text(r.wind_from)}: γ0 {r.coning.gamma0 * 1e3:.4f} mrad, mean vertical "
                                      f"yaw {r.coning.mean_vertical_yaw * 1e3:.4f} mrad, impulse "
-                                     f"{r.coning.impulse / U.LBF:.4e} lb·s" for r in results),
+                                     + (f"{r.coning.impulse / U.LBF:.4e} lb·s" if out.imperial else
+                                        f"{r.coning.impulse:.4e} N·s") for r in results),
             f"offsets: coning-theory jump x (range - {est:.0f} {out.unit('range')} establishment distance), "
             "positive = up",
-            "the horizontal jump is transient (cancelled by ~20 yd) and is never applied to long-range impact",
+            f"the horizontal jump is transient (cancelled by ~{2 * est:.0f} {out.unit('range')}) and is never applied "
+            "to long-range impact",
             f"firing-point variant: {results[0].firing_point_note}"]
     tabs.append(Tabular(title=f"Crosswind aerodynamic jump: {profile.bullet.name}, "
                         f"{out('velocity', profile.rifle.muzzle_velocity):.0f} {out.unit('velocity')}",
