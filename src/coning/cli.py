@@ -111,14 +111,12 @@ def overrides_from(values: dict[str, Optional[str]], system: str) -> dict[str, t
         key, kind, imp, met = OVERRIDES[name]
         flag = "--" + name.replace("_", "-")
         default = imp if system == "imperial" else met
-        if kind in ("number",):
+        if kind == "number":
             try:
                 value: object = float(raw)
             except ValueError:
                 raise UsageProblem(f"{flag}: expected a number, got {raw!r}") from None
-        elif kind == "text":
-            value = raw
-        elif kind == "direction":
+        elif kind in ("text", "direction"):  # checked, with the profile's messages, when the profile is read
             value = raw
         else:
             text = twist_text(raw) if name == "twist" else raw  # "1:10" is 10 per turn
@@ -137,6 +135,8 @@ def overrides_from(values: dict[str, Optional[str]], system: str) -> dict[str, t
 FormatOpt = Annotated[str, typer.Option("--format", "-f", help="table, csv, json or markdown.")]
 UnitsOpt = Annotated[Optional[str], typer.Option("--units", "-u",
                                                  help="imperial or metric (default: the profile's).")]
+
+
 def _positive_finite(flag: str):
     def check(value: Optional[float]) -> Optional[float]:
         if value is not None and not (math.isfinite(value) and value > 0):
@@ -198,12 +198,6 @@ def check_methods(jump_method: str, drift_method: str) -> None:
     _check_choice(drift_method, solution.SPIN_DRIFT_METHODS, "--drift-method")
 
 
-def _system(units: Optional[str], prof) -> str:
-    if units is None:
-        return prof.table.units if prof is not None else "imperial"
-    return _check_choice(units, tuple(U.SYSTEMS), "--units")
-
-
 def _load(ref: Optional[str], overrides: dict, units: Optional[str]):
     from . import profile as P
 
@@ -214,10 +208,10 @@ def _load(ref: Optional[str], overrides: dict, units: Optional[str]):
         system = base.table.units if base is not None else "imperial"
     prof = P.load(ref, overrides_from(overrides, system))
     STATE["system"] = units or prof.table.units
-    return prof, Out_(STATE["system"])
+    return prof, output_units(STATE["system"])
 
 
-def Out_(system: str):
+def output_units(system: str):
     from .views import Out
 
     return Out(system)
@@ -533,7 +527,7 @@ def main(argv: Optional[list[str]] = None) -> int:
 
 
 def _not_reached(exc) -> str:
-    out = Out_(STATE.get("system", "imperial"))
+    out = output_units(STATE.get("system", "imperial"))
     unit = out.unit("range")
     last = (f"the last requested range reached is {out('range', exc.last_reached):.0f} {unit}"
             if exc.last_reached is not None else "no requested range is reached")
