@@ -103,6 +103,10 @@ def check(distance: float, shots: int, unc: Uncertainty, target: Target, profile
         raise ValueError("range: an SD over 20 % of the range is not a range estimate")
     if unc.aim > 0.05:
         raise ValueError("aim: an SD over 50 mrad is not an aiming error")
+    if unc.wind_speed > 50.0:
+        raise ValueError("wind_speed: an SD over 50 m/s (112 mph) is not a wind reading")
+    if unc.wind_direction > math.pi:
+        raise ValueError("wind_direction: an SD over 180 deg is not a wind direction")
     if not (target.width > 0 and target.height > 0 and math.isfinite(target.width * target.height)):
         raise ValueError("target: width and height must be positive")
 

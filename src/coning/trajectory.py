@@ -27,6 +27,7 @@ from .atmosphere import DENSITY_EXPONENT, LAPSE, Air, density, speed_of_sound
 
 G = 9.80665
 DEFAULT_STEP = 45.72  # m (50 yd): RK4 error at 1000 yd under 0.01 in in drop and windage, 0.2 ft/s
+MAX_RANGE = 10000.0  # m: beyond the reach of any small arm; also bounds the step grid
 TRANSONIC_MACH = 1.2
 SUBSONIC_MACH = 1.0
 
@@ -235,8 +236,8 @@ def zero_elevation(shot: Shot) -> float:
     near-exact slope dy/d(elevation) ~ x, then secant: converges in 2-4 solves.
     """
     xz = shot.zero_range
-    if xz <= 0:
-        raise TrajectoryError("zero range must be positive")
+    if not 0 < xz <= MAX_RANGE:
+        raise TrajectoryError(f"the zero range must be positive and within {MAX_RANGE / 1000:g} km")
     model = _model(shot, wind=False, level=True)
     e0 = math.atan2(shot.sight_height, xz)
     y0 = _height_at(model, shot, e0, xz)
@@ -321,8 +322,10 @@ def solve(shot: Shot, ranges, elevation: float | None = None, *, dense: bool = F
     stops = sorted({float(r) for r in ranges})
     if not stops:
         raise TrajectoryError("no ranges requested")
-    if stops[0] < 0:
+    if not stops[0] >= 0:
         raise TrajectoryError("ranges must not be negative")
+    if not stops[-1] <= MAX_RANGE:
+        raise TrajectoryError(f"ranges beyond {MAX_RANGE / 1000:g} km are out of reach of any small arm")
     if elevation is None:
         elevation = zero_elevation(shot)
     model = _model(shot)
@@ -379,6 +382,8 @@ def time_to_mach(shot: Shot, target: float, elevation: float | None = None, limi
         s_prev, x_prev = s, x
         s = rk4_step(model.rates, x, s, shot.step)
         x = x_next
+        if not (s[3] > 0.0 and math.isfinite(s[3])):
+            return None
         m_now = model.mach(x, s)
         if m_now <= target:
             xe, se = _refine(model, x_prev, s_prev, m_prev, x, s, m_now, target)
