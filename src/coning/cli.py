@@ -14,7 +14,7 @@ import typer
 
 from . import __version__
 from . import units as U
-from .profile import ProfileError, twist_text
+from .profile import MAX_WIND, ProfileError, twist_text
 
 app = typer.Typer(
     name="coning", rich_markup_mode=None, add_completion=True, no_args_is_help=True,
@@ -374,8 +374,8 @@ def jump_cmd(
 
     prof, out = _load(profile, overrides, units)
     speed = prof.wind.speed if wind is None else flag_quantity(wind, "wind", out.system)
-    if speed < 0:
-        raise UsageProblem("--wind: must not be negative")
+    if not 0 <= speed <= MAX_WIND:
+        raise UsageProblem(f"--wind: expected a wind speed from 0 to {MAX_WIND / 0.44704:.0f} mph, got {wind!r}")
     if wind_from is None:
         directions = [U.parse_direction("9 oclock"), U.parse_direction("3 oclock")]
     else:

@@ -22,6 +22,7 @@ from .drag import STANDARD_MODELS, bc_si
 
 SCHEMA_VERSION = 1
 DEFAULT_PROFILE = "paper-308-168"
+MAX_WIND = 100.0  # m/s (224 mph)
 MAX_MUZZLE_VELOCITY = 2000.0  # m/s (6562 ft/s): above any small arm; the drag tables stop at Mach 5
 AERO_COLUMNS = ("cd0", "cl_alpha", "cm_alpha", "cd_alpha2", "cmq_cmad", "clp", "cmpa", "cnpa")
 
@@ -424,6 +425,10 @@ def parse_profile(data: dict, source: str, origins: dict[str, str] | None = None
     w = w if isinstance(w, dict) else {}
     defaults += [f"wind.{k}" for k in ("speed", "from") if k not in w]
     speed = r.quantity(w, "speed", "wind.", "velocity", sign="non-negative", default=0.0)
+    if speed is not None and speed > MAX_WIND:
+        r.problem("wind.speed", f"{w['speed']!r} is beyond any wind a bullet is fired in (at most "
+                  f"{MAX_WIND:.0f} m/s, {MAX_WIND / 0.44704:.0f} mph)")
+        speed = 0.0
     direction = 0.0
     if "from" in w:
         try:
