@@ -305,3 +305,12 @@ def test_left_hand_twist_flag(coning_json):
     lh = coning_json("jump", "--wind", "10", "--wind-from", "9oclock", "--twist-direction", "left")
     assert lh["rows"][0]["vertical_mrad"] == -rh["rows"][0]["vertical_mrad"]
     assert lh["sign_convention"].startswith("left-hand twist")
+
+
+@pytest.mark.parametrize("flag,value,needle", [
+    ("--weight", "1e308", "1 to 2000 gr"), ("--diameter", "5", "0.1 to 1 in"), ("--twist", "0.5", "5 to 400"),
+    ("--temperature", "500", "-80 to 70 degC"), ("--pressure", "0.001", "3 to 35 inHg"),
+    ("--length", "0.01", "0.5 to 10"), ("--wind", "1e308", "224 mph"), ("--mv", "9000", "2000 m/s"),
+])
+def test_values_outside_what_coning_models(coning, flag, value, needle):
+    _one_clear_line(coning("table", flag, value), flag, needle)

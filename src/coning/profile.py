@@ -155,6 +155,22 @@ _REQUIRED = {
 }
 
 
+# What coning models: small arms. A value outside is an input error with the range in the message,
+# not a number for the solver to overflow on.
+BOUNDS = {
+    "bullet.weight": (U.GRAIN, 2000 * U.GRAIN, "1 to 2000 gr"),
+    "bullet.diameter": (0.1 * U.INCH, 1.0 * U.INCH, "0.1 to 1 in"),
+    "bullet.bc": (0.01 * U.LB / U.INCH**2, 2.0 * U.LB / U.INCH**2, "0.01 to 2 lb/in^2"),
+    "rifle.muzzle_velocity": (30.0, MAX_MUZZLE_VELOCITY, "100 to 6560 ft/s (30 to 2000 m/s)"),
+    "rifle.sight_height": (0.0, 0.5, "0 to 0.5 m"),
+    "atmosphere.temperature": (193.15, 343.15, "-80 to 70 degC"),
+    "atmosphere.pressure": (10e3, 120e3, "3 to 35 inHg (100 to 1200 hPa)"),
+    "atmosphere.altitude": (-500.0, 11000.0, "-500 to 11000 m"),
+}
+TWIST_CALIBERS = (5.0, 400.0)
+LENGTH_CALIBERS = (0.5, 10.0)
+
+
 class _Reader:
     def __init__(self, source: str, origins: dict[str, str] | None = None):
         self.source = source
@@ -197,6 +213,16 @@ class _Reader:
         if sign == "non-negative" and not value >= 0:
             self.problem(dotted, f"must not be negative, got {table[key]!r}")
             return default
+        return value
+
+    def bounded(self, key: str, value: float | None, raw) -> float | None:
+        """``value`` if inside ``BOUNDS[key]``, else a problem naming the range."""
+        if value is None or key not in BOUNDS:
+            return value
+        lo, hi, text = BOUNDS[key]
+        if not lo <= value <= hi:
+            self.problem(key, f"{raw!r} is outside what coning models ({text})")
+            return None
         return value
 
     def number(self, table: dict, key: str, prefix: str, *, positive: bool = True,
@@ -270,9 +296,15 @@ def parse_profile(data: dict, source: str, origins: dict[str, str] | None = None
         r.problem("schema", f"unsupported schema version {schema!r}; this coning reads schema = 1")
 
     b = _require(r, data, "bullet")
-    mass = r.quantity(b, "weight", "bullet.", "mass", sign="positive")
-    diameter = r.quantity(b, "diameter", "bullet.", "length", sign="positive")
+    mass = r.bounded("bullet.weight", r.quantity(b, "weight", "bullet.", "mass", sign="positive"), b.get("weight"))
+    diameter = r.bounded("bullet.diameter", r.quantity(b, "diameter", "bullet.", "length", sign="positive"),
+                         b.get("diameter"))
     length = r.quantity(b, "length", "bullet.", "length", sign="positive")
+    if length is not None and diameter is not None and not (
+            LENGTH_CALIBERS[0] <= length / diameter <= LENGTH_CALIBERS[1]):
+        r.problem("bullet.length", f"{b['length']!r} is {length / diameter:.3g} calibers; coning models "
+                  f"{LENGTH_CALIBERS[0]:g} to {LENGTH_CALIBERS[1]:g}")
+        length = None
     model = b.get("drag_model")
     drag_table = None
     bc = None
@@ -371,6 +403,8 @@ def parse_profile(data: dict, source: str, origins: dict[str, str] | None = None
             else:
                 aero = AeroTable(machs, cols)
 
+    if bc is not None:
+        bc = r.bounded("bullet.bc", bc, b.get("bc"))
     bullet = None
     if None not in (mass, diameter, length, model) and (model == "CUSTOM" and drag_table or bc):
         bullet = Bullet(name=str(b.get("name", "bullet")), mass=mass, diameter=diameter, length=length,
@@ -378,11 +412,8 @@ def parse_profile(data: dict, source: str, origins: dict[str, str] | None = None
                         aero=aero, max_spin=max_spin)
 
     rf = _require(r, data, "rifle")
-    mv = r.quantity(rf, "muzzle_velocity", "rifle.", "velocity", sign="positive")
-    if mv is not None and mv > MAX_MUZZLE_VELOCITY:
-        r.problem("rifle.muzzle_velocity", f"{rf['muzzle_velocity']!r} is beyond any firearm (the solver takes up "
-                  f"to {MAX_MUZZLE_VELOCITY:.0f} m/s)")
-        mv = None
+    mv = r.bounded("rifle.muzzle_velocity", r.quantity(rf, "muzzle_velocity", "rifle.", "velocity", sign="positive"),
+                   rf.get("muzzle_velocity"))
     twist_v = None
     if "twist" in rf:
         try:
@@ -402,7 +433,13 @@ def parse_profile(data: dict, source: str, origins: dict[str, str] | None = None
             sign = -1
         else:
             r.problem("rifle.twist_direction", f'expected "right" or "left", got {td!r}')
-    sight = r.quantity(rf, "sight_height", "rifle.", "length", sign="non-negative")
+    sight = r.bounded("rifle.sight_height", r.quantity(rf, "sight_height", "rifle.", "length", sign="non-negative"),
+                      rf.get("sight_height"))
+    if twist_v is not None and diameter is not None and not (
+            TWIST_CALIBERS[0] <= twist_v / diameter <= TWIST_CALIBERS[1]):
+        r.problem("rifle.twist", f"{rf['twist']!r} is {twist_v / diameter:.3g} calibers per turn; coning models "
+                  f"{TWIST_CALIBERS[0]:g} to {TWIST_CALIBERS[1]:g}")
+        twist_v = None
     zero = r.quantity(rf, "zero_range", "rifle.", "length", sign="positive")
     click = r.quantity(rf, "click", "rifle.", "angle", sign="positive")
     scope_unit = rf.get("scope_unit")
@@ -460,17 +497,15 @@ def _air(r: _Reader, at: dict, defaults: list[str]) -> Air | None:
     std = at.get("standard")
     if std is not None and (not isinstance(std, str) or std.lower() != "icao"):
         r.problem("atmosphere.standard", f'expected "icao", got {std!r}')
-    altitude = r.quantity(at, "altitude", "atmosphere.", "length", default=0.0)
-    try:
-        base = icao(altitude or 0.0)
-    except ValueError as exc:
-        r.problem("atmosphere.altitude", str(exc))
+    altitude = r.bounded("atmosphere.altitude", r.quantity(at, "altitude", "atmosphere.", "length", default=0.0),
+                         at.get("altitude"))
+    if altitude is None:
         return None
-    temperature = r.quantity(at, "temperature", "atmosphere.", "temperature", default=base.temperature)
-    if temperature is not None and temperature <= 0:
-        r.problem("atmosphere.temperature", "must be above absolute zero")
-    pressure = r.quantity(at, "pressure", "atmosphere.", "pressure", sign="positive",
-                          default=base.pressure)
+    base = icao(altitude)
+    temperature = r.bounded("atmosphere.temperature", r.quantity(at, "temperature", "atmosphere.", "temperature",
+                                                                 default=base.temperature), at.get("temperature"))
+    pressure = r.bounded("atmosphere.pressure", r.quantity(at, "pressure", "atmosphere.", "pressure", sign="positive",
+                                                           default=base.pressure), at.get("pressure"))
     defaults += [f"atmosphere.{k}" for k in ("temperature", "pressure", "humidity", "altitude") if k not in at]
     humidity = 0.0
     if "humidity" in at:
@@ -485,7 +520,7 @@ def _air(r: _Reader, at: dict, defaults: list[str]) -> Air | None:
             r.problem("atmosphere.humidity", f"expected a relative humidity in percent, 0 to 100, got {at['humidity']!r}")
         else:
             humidity = h / 100.0
-    if temperature is None or pressure is None or temperature <= 0:
+    if temperature is None or pressure is None:
         return None
     return Air(temperature=temperature, pressure=pressure, humidity=humidity, altitude=altitude or 0.0)
 
