@@ -12,7 +12,6 @@ Every value carries the name of its source. Pure functions of SI inputs.
 from __future__ import annotations
 
 import math
-from bisect import bisect_right
 from dataclasses import dataclass, field
 from functools import cache
 
@@ -152,23 +151,16 @@ def cm_alpha_from_sg(sg: float, ix: float, iy: float, spin: float, rho: float, a
 # --- interpolation of measured tables -------------------------------------------------------
 
 @cache
-def _tabulated(machs: tuple[float, ...], values: tuple[float, ...]) -> tuple[list[float], list[float]]:
+def _tabulated(machs: tuple[float, ...], values: tuple[float, ...]):
+    """The drag tables' broken line (``drag._segments``) through the tabulated, non-NaN points; None if none."""
     pts = [(m, v) for m, v in zip(machs, values) if not math.isnan(v)]
-    return [p[0] for p in pts], [p[1] for p in pts]
+    return _drag._segments([p[0] for p in pts], [p[1] for p in pts]) if pts else None
 
 
 def _column_at(machs: tuple[float, ...], values: tuple[float, ...], mach: float) -> float | None:
     """Linear in Mach over the tabulated (non-NaN) points, held at the ends."""
-    ms, vs = _tabulated(machs, values)
-    if not ms:
-        return None
-    if mach <= ms[0]:
-        return vs[0]
-    if mach >= ms[-1]:
-        return vs[-1]
-    k = bisect_right(ms, mach) - 1
-    m0, m1 = ms[k], ms[k + 1]
-    return vs[k] + (vs[k + 1] - vs[k]) * (mach - m0) / (m1 - m0)
+    line = _tabulated(machs, values)
+    return line(mach) if line is not None else None
 
 
 def _measured(table: AeroTable | None, column: str, mach: float) -> float | None:
@@ -268,7 +260,7 @@ def build(bullet: Bullet, twist: float, muzzle_velocity: float, rho: float, temp
     ix, iy, src = inertias(bullet)
     cma = None
     if bullet.aero is None or "cm_alpha" not in bullet.aero.columns:
-        area = math.pi * bullet.diameter**2 / 4.0
+        area = bullet.area
         sg_m = miller_sg(bullet.mass, bullet.diameter, bullet.length, twist, muzzle_velocity, temperature,
                          pressure)
         cma = cm_alpha_from_sg(sg_m, ix, iy, muzzle_velocity / twist, rho, area, bullet.diameter,

@@ -7,6 +7,7 @@ Tables are read lazily from the shipped CSV the first time one is asked for.
 from __future__ import annotations
 
 import csv
+import math
 from bisect import bisect_right
 from functools import cache
 from importlib import resources
@@ -29,6 +30,11 @@ def _all_tables() -> dict[str, tuple[tuple[float, ...], tuple[float, ...]]]:
 def standard_table(model: str) -> tuple[tuple[float, ...], tuple[float, ...]]:
     """(mach, cd) of a standard drag function."""
     return _all_tables()[model.upper()]
+
+
+def reference_area(diameter: float) -> float:
+    """The aerodynamic reference area ``S = π d^2/4`` of every coefficient (THEORY.md §2)."""
+    return math.pi * diameter**2 / 4.0
 
 
 def form_factor(mass: float, diameter: float, bc: float) -> float:

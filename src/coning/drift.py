@@ -14,7 +14,8 @@ import math
 from dataclasses import dataclass
 
 from . import aero as _aero
-from .stability import epicyclic_frequencies, spin_history, stability_ratio
+from .drag import reference_area
+from .stability import dynamic_pressure_area, epicyclic_frequencies, spin_history, stability_ratio
 from .units import FOOT, G0, INCH, LB
 
 G = G0
@@ -74,8 +75,7 @@ def firing_point_scf(*, v0: float, v_t: float, t_ss: float, diameter: float, twi
     k_w = -(a + b / diameter) * t_ss
     s = k_v + k_w
     beta = -g * twist * iy_over_ix * (ratio + 1.0) * (math.exp(-s) - 1.0) / (v0**2 * s)
-    area = math.pi * diameter**2 / 4.0
-    qts = area * rho / 2.0 * v_t**2
+    qts = dynamic_pressure_area(rho, v_t, reference_area(diameter))
     cl0 = cl_alpha_muzzle * math.sqrt(0.2720 / (bc_g7 / BC_UNIT))
     cl = cl0 * math.exp(-0.3711 * (v0 / V_2600FPS) ** 2 * (1.430 / t_ss))
     scf = 0.388132 * qts * beta * cl / (mass * g)
@@ -112,7 +112,7 @@ def coning_integration(times, velocities, machs, densities, model: _aero.AeroMod
     q S CLα β_R/m (Eq 67), integrated to V_R (Eq 68) and SD (Eq 69) by the trapezoid rule; and the same
     integration with McCoy's full β_R = P G/M (``drift_mccoy``) for comparison."""
     b = model.bullet
-    area = math.pi * b.diameter**2 / 4.0
+    area = b.area
     spins = spin_history(times, velocities, machs, densities, model, spin0)
     out: list[ConingSample] = []
     prev = None
@@ -123,7 +123,7 @@ def coning_integration(times, velocities, machs, densities, model: _aero.AeroMod
         f1, f2 = epicyclic_frequencies(p, c.ix, c.iy, sg)
         beta = adjusted_yaw_of_repose(g, f2, v)
         beta_c = mccoy_yaw_of_repose(g, f1, f2, v)
-        lift_per_rad = 0.5 * rho * v * v * area * c.cl_alpha / b.mass
+        lift_per_rad = dynamic_pressure_area(rho, v, area) * c.cl_alpha / b.mass
         acc, acc_c = lift_per_rad * beta, lift_per_rad * beta_c
         if prev is not None:
             dt = t - prev[0]

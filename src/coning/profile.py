@@ -18,7 +18,7 @@ from typing import Any
 
 from . import units as U
 from .atmosphere import Air, icao
-from .drag import STANDARD_MODELS, bc_si
+from .drag import STANDARD_MODELS, bc_si, reference_area
 
 SCHEMA_VERSION = 1
 DEFAULT_PROFILE = "paper-308-168"
@@ -79,6 +79,10 @@ class Bullet:
     @property
     def length_cal(self) -> float:
         return self.length / self.diameter
+
+    @property
+    def area(self) -> float:
+        return reference_area(self.diameter)
 
 
 @dataclass(frozen=True)

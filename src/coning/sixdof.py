@@ -74,7 +74,9 @@ class Body:
 
     @property
     def area(self) -> float:
-        return math.pi * self.diameter**2 / 4.0
+        from .drag import reference_area
+
+        return reference_area(self.diameter)
 
 
 # The eight linear coefficients the equations of motion use, all floats (0 when not given).
@@ -588,7 +590,7 @@ def linear_theory(model, *, time: float, velocity: float, mach: float, spin: flo
 
     b = model.bullet
     c = model.at(mach)
-    area = math.pi * b.diameter**2 / 4.0
+    area = b.area
     sg = _aero.linear_sg(c.ix, c.iy, spin, rho, area, b.diameter, velocity, c.cm_alpha)
     if not sg > 1.0:
         raise SimulationError(f"the bullet is gyroscopically unstable at t = {time:.4f} s (Sg = {sg:.3f}): "

@@ -243,7 +243,7 @@ def drift(profile: Profile, ranges, *, sg: float | None = None, stab: _stab.Stab
     speeds = [row.mach * a for row, (_, a) in zip(dense, airs)]
     # A given (measured) muzzle Sg rescales linear theory's Sg(t); 1 when Sg is the model's own.
     scale = st.sg / _aero.linear_sg(st.coefficients.ix, st.coefficients.iy, m.spin, m.rho,
-                                    math.pi * b.diameter**2 / 4, b.diameter, m.velocity, st.coefficients.cm_alpha)
+                                    b.area, b.diameter, m.velocity, st.coefficients.cm_alpha)
     samples, coning_note = None, "Eqs 66-69 with the adjusted-classic yaw of repose"
     try:
         samples = _drift.coning_integration([row.time for row in dense], speeds, [row.mach for row in dense],

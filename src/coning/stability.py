@@ -141,7 +141,7 @@ def choose_sg(model: AeroModel, c: Coefficients, *, velocity: float, spin: float
     sg_m = _aero.miller_sg(b.mass, b.diameter, b.length, velocity / spin, velocity, temperature, pressure)
     sg_lin = None
     if c.sources.get("cm_alpha") == _aero.SRC_MEASURED:
-        sg_lin = _aero.linear_sg(c.ix, c.iy, spin, rho, math.pi * b.diameter**2 / 4.0, b.diameter, velocity,
+        sg_lin = _aero.linear_sg(c.ix, c.iy, spin, rho, b.area, b.diameter, velocity,
                                  c.cm_alpha)
     if sg_override is not None:
         return sg_override, "given (--sg)", sg_m, sg_lin
@@ -160,7 +160,7 @@ def analyse(model: AeroModel, *, velocity: float, mach: float, spin: float, rho:
     """
     b = model.bullet
     c = model.at(mach)
-    area = math.pi * b.diameter**2 / 4.0
+    area = b.area
     sg, sg_src, sg_m, sg_lin = choose_sg(model, c, velocity=velocity, spin=spin, rho=rho, temperature=temperature,
                                          pressure=pressure, sg_override=sg_override)
     if sg <= 1.0:
@@ -190,7 +190,7 @@ def spin_decay_rate(c: Coefficients, rho: float, area: float, diameter: float, v
 def spin_history(times, velocities, machs, densities, model: AeroModel, spin0: float) -> list[float]:
     """Spin (rev/s) at each sample of a trajectory (time order, from the muzzle): ``spin_decay_rate``
     integrated by the trapezoid rule in ln p."""
-    area = math.pi * model.bullet.diameter**2 / 4.0
+    area = model.bullet.area
     out = []
     ln_p = math.log(spin0)
     prev_t = prev_rate = None

@@ -66,7 +66,7 @@ class Shot:
 
     @property
     def area(self) -> float:
-        return math.pi * self.diameter**2 / 4.0
+        return _drag.reference_area(self.diameter)
 
     def wind_vector(self) -> tuple[float, float]:
         """(along-range, right) components of the air's velocity over the ground."""

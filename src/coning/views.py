@@ -389,7 +389,7 @@ def jump(results, ranges, profile, out: Out) -> tuple[list[Tabular], dict]:
             f"intermediates: γ0 = W/V per row; R {st.ratio:.4f}, N {first.cycles}, T_N {st.tn * 1e3:.4f} ms, "
             f"q·S {st.qs / U.LBF if out.imperial else st.qs:.4f} {'lb' if out.imperial else 'N'}, "
             f"Sg {st.sg:.4f} ({st.sg_source})",
-            f"per row: " + "; ".join(f"{clock_text(r.wind_from)}: γ0 {r.coning.gamma0 * 1e3:.4f} mrad, mean vertical "
+            "per row: " + "; ".join(f"{clock_text(r.wind_from)}: γ0 {r.coning.gamma0 * 1e3:.4f} mrad, mean vertical "
                                      f"yaw {r.coning.mean_vertical_yaw * 1e3:.4f} mrad, impulse "
                                      + (f"{r.coning.impulse / U.LBF:.4e} lb·s" if out.imperial else
                                         f"{r.coning.impulse:.4e} N·s") for r in results),
