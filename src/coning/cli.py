@@ -375,7 +375,8 @@ def jump_cmd(
     prof, out = _load(profile, overrides, units)
     speed = prof.wind.speed if wind is None else flag_quantity(wind, "wind", out.system)
     if not 0 <= speed <= MAX_WIND:
-        raise UsageProblem(f"--wind: expected a wind speed from 0 to {MAX_WIND / 0.44704:.0f} mph, got {wind!r}")
+        top = U.to(MAX_WIND, "mph", "velocity")
+        raise UsageProblem(f"--wind: expected a wind speed from 0 to {top:.0f} mph, got {wind!r}")
     if wind_from is None:
         directions = [U.parse_direction("9 oclock"), U.parse_direction("3 oclock")]
     else:

@@ -468,7 +468,7 @@ def parse_profile(data: dict, source: str, origins: dict[str, str] | None = None
     speed = r.quantity(w, "speed", "wind.", "velocity", sign="non-negative", default=0.0)
     if speed is not None and speed > MAX_WIND:
         r.problem("wind.speed", f"{w['speed']!r} is beyond any wind a bullet is fired in (at most "
-                  f"{MAX_WIND:.0f} m/s, {MAX_WIND / 0.44704:.0f} mph)")
+                  f"{MAX_WIND:.0f} m/s, {U.to(MAX_WIND, 'mph', 'velocity'):.0f} mph)")
         speed = 0.0
     direction = 0.0
     if "from" in w:
