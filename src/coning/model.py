@@ -214,6 +214,11 @@ class Truing:
     profile_muzzle_velocity: float | None = None
     standard_errors: dict = field(default_factory=dict)  # "muzzle_velocity" m/s, "drag_scale", "correlation"
     mv_overridden: str = ""  # the flag that replaced the trued muzzle velocity on this command line
+    # The fit's covariance (issue 21/24 contract): parameter names and a symmetric matrix in SI.
+    # Names: "muzzle_velocity" (m/s), "drag_scale" (a multiplier of the whole drag curve) and
+    # "drag_scale@M" (the multiplier at the drag-curve knot at Mach M, e.g. "drag_scale@0.90").
+    covariance_parameters: tuple[str, ...] = ()
+    covariance: tuple[tuple[float, ...], ...] = ()
 
     @property
     def empty(self) -> bool:

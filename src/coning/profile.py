@@ -10,6 +10,7 @@ from __future__ import annotations
 import errno
 import math
 import os
+import re
 import tomllib
 from dataclasses import replace
 from pathlib import Path
@@ -135,6 +136,7 @@ _SCHEMA: dict[str, Any] = {
         "sight_scale": "num",
         "observations": "list",
         "standard_errors": {"muzzle_velocity": ("q", "velocity"), "drag_scale": "num", "correlation": "num"},
+        "covariance": {"parameters": "list", "matrix": "list"},
     },
 }
 
@@ -805,9 +807,12 @@ def _truing(r: _Reader, t: dict, rifle: Rifle | None) -> Truing | None:
             v = r.number(se, key, "truing.standard_errors.", positive=False)
             if v is not None:
                 errors[key] = v
+    names, matrix = _covariance(r, t.get("covariance", {}))
     if len(r.problems) > before:
         return None
     return Truing(
+        covariance_parameters=names,
+        covariance=matrix,
         muzzle_velocity=mv,
         drag_scale=tuple(knots),
         sight_scale=sight,
@@ -817,6 +822,47 @@ def _truing(r: _Reader, t: dict, rifle: Rifle | None) -> Truing | None:
         profile_muzzle_velocity=rifle.muzzle_velocity if rifle is not None else None,
         standard_errors=errors,
     )
+
+
+_COVARIANCE_NAME = re.compile(r"^(muzzle_velocity|drag_scale|drag_scale@\d+(\.\d+)?)$")
+
+
+def _covariance(r: _Reader, c: object) -> tuple[tuple[str, ...], tuple[tuple[float, ...], ...]]:
+    """[truing.covariance] parameters = [...], matrix = [[...]] (SI: (m/s)^2 for the muzzle velocity)."""
+    if not isinstance(c, dict) or not c:
+        if not isinstance(c, dict):
+            r.problem("truing.covariance", "expected a table with parameters = [...] and matrix = [[...]]")
+        return (), ()
+    names = c.get("parameters")
+    matrix = c.get("matrix")
+    if (
+        not isinstance(names, list)
+        or not names
+        or not all(isinstance(n, str) and _COVARIANCE_NAME.match(n) for n in names)
+    ):
+        r.problem(
+            "truing.covariance.parameters",
+            'expected names such as ["muzzle_velocity", "drag_scale", "drag_scale@0.90"]',
+        )
+        return (), ()
+    n = len(names)
+    if (
+        not isinstance(matrix, list)
+        or len(matrix) != n
+        or not all(isinstance(row, list) and len(row) == n for row in matrix)
+        or not all(
+            isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) for row in matrix for v in row
+        )
+    ):
+        r.problem("truing.covariance.matrix", f"expected a {n} x {n} matrix of numbers, one row per parameter")
+        return (), ()
+    rows = tuple(tuple(float(v) for v in row) for row in matrix)
+    if any(rows[i][i] < 0 for i in range(n)) or any(
+        abs(rows[i][j] - rows[j][i]) > 1e-9 * max(1.0, abs(rows[i][j])) for i in range(n) for j in range(i)
+    ):
+        r.problem("truing.covariance.matrix", "a covariance is symmetric with no negative variance on its diagonal")
+        return (), ()
+    return tuple(names), rows
 
 
 def _observation(r: _Reader, o: dict, prefix: str) -> Observation | None:
