@@ -158,7 +158,7 @@ class Destination:
 
 def destination(ref: str | None) -> Destination:
     """Where ``--write`` stores a [truing]: the file itself, or the user's copy of a bundled profile."""
-    from . import profile as P
+    from .. import profile as P
 
     source, text = P.read_text(ref)
     if source.startswith("bundled:"):
@@ -183,9 +183,9 @@ def write(ref: str | None, t: Truing, system: U.System, *, force: bool, tool: st
     profile apart from the truing, else nothing is written."""
     import tomllib
 
-    from . import files
-    from . import profile as P
-    from .errors import OutputError
+    from .. import files
+    from .. import profile as P
+    from ..errors import OutputError
 
     dest = destination(ref)
     if has_section(dest.text) and not force:
@@ -202,7 +202,7 @@ def write(ref: str | None, t: Truing, system: U.System, *, force: bool, tool: st
     source = str(dest.path)
     old = P.parse_profile(tomllib.loads(dest.text), source)
     new = P.parse_profile(tomllib.loads(new_text), source)
-    from .profile_write import profile_values
+    from ..profile_write import profile_values
 
     if profile_values(replace(base(new), truing=None)) != profile_values(replace(base(old), truing=None)):
         raise SolverError(f"{dest.path}: writing [truing] would change other values of the profile; nothing written")
@@ -218,8 +218,8 @@ def write(ref: str | None, t: Truing, system: U.System, *, force: bool, tool: st
 
 def clear(ref: str | None) -> Path:
     """Remove the profile's [truing] section (atomically)."""
-    from . import files
-    from .errors import OutputError
+    from .. import files
+    from ..errors import OutputError
 
     dest = destination(ref)
     if dest.copied_from is not None:
