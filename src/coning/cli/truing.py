@@ -59,6 +59,30 @@ ObservedOpt = Annotated[
 ChronoOpt = Annotated[
     Optional[str], typer.Option("--chrono", help="A chronograph reading (ft/s / m/s).", show_default=False)
 ]
+SigmaOpt = Annotated[
+    Optional[list[str]],
+    typer.Option(
+        "--sigma",
+        help="SD of the come-ups, e.g. 0.1mil: one for all, or one per --observed (default 0.1 mil).",
+        show_default=False,
+    ),
+]
+BcSdOpt = Annotated[
+    Optional[str],
+    typer.Option(
+        "--bc-sd",
+        help="Prior SD of the BC (fits a global drag scale): lb/in² like --bc, or a percentage such as 3%.",
+        show_default=False,
+    ),
+]
+SmoothnessOpt = Annotated[
+    Optional[float],
+    typer.Option(
+        "--smoothness",
+        help="Prior SD of the drag-scale curve's second difference per 0.1 Mach (default 0.1; smaller: smoother).",
+        show_default=False,
+    ),
+]
 ChronoAtOpt = Annotated[
     Optional[str],
     typer.Option("--chrono-at", help="The chronograph's distance from the muzzle, e.g. 15ft.", show_default=False),
@@ -180,13 +204,23 @@ def register(app, profile_app) -> None:
     @with_shot_options
     def true_mv(
         profile: ProfileArg = None,
-        at: AtOpt = None,
-        observed: ObservedOpt = None,
+        at: Annotated[
+            Optional[list[str]], typer.Option("--at", help="Range of the observation (yd / m).", show_default=False)
+        ] = None,
+        observed: Annotated[
+            Optional[list[str]],
+            typer.Option(
+                "--observed",
+                help="Come-up dialed from the zero: 9.8mil, 33.5moa, 120clicks or a drop such as 401in.",
+                show_default=False,
+            ),
+        ] = None,
         sigma: Annotated[
             Optional[str],
             typer.Option(
                 "--sigma",
-                help="SD of the observation (e.g. 0.1mil, or 10fps for --chrono): gives the MV's standard error.",
+                help="SD of the observation (e.g. 0.1mil, or 10fps for --chrono): gives the MV's standard error "
+                "(default 0.1 mil, or 10 ft/s).",
                 show_default=False,
             ),
         ] = None,
@@ -208,27 +242,34 @@ def register(app, profile_app) -> None:
         Example: coning true mv 6.5cm-140-eldm --at 1000yd --observed 9.8mil
         """
         from .. import truing as T
+        from ..errors import RangeNotReached
         from ..output import truing_view as V
 
         check_methods(jump_method, None)
         day = _date(date)
-        if (at is None) != (observed is None):
-            raise UsageProblem("--at and --observed go together: the range and the come-up you dialed there")
+        at, observed = at or [], observed or []
+        if len(at) > 1 or len(observed) > 1:
+            raise UsageProblem(
+                f"true mv takes one --at/--observed pair, got {_flags('--at', at)} and {_flags('--observed', observed)}"
+                ": `coning true fit` takes several"
+            )
+        if at or observed:
+            _pairs(at, observed)
         if (chrono is None) != (chrono_at is None):
             raise UsageProblem(
                 "--chrono and --chrono-at go together: the reading and the chronograph's distance "
                 "from the muzzle (e.g. --chrono 2650fps --chrono-at 15ft)"
             )
-        if (at is None) == (chrono is None):
+        if bool(at) == (chrono is not None):
             raise UsageProblem("give either --at RANGE --observed COME-UP, or --chrono VELOCITY --chrono-at DISTANCE")
         _check_write_first(profile, write, force)
         prof, out = load(profile, overrides, units)
         settings = _settings(jump, jump_method, sg, out)
         given = None
-        if at is not None:
-            rng = _range(at, "--at", out)
-            obs, given = _come_up(observed, rng, prof, "--observed", sigma, label=at)
-            flag, text = "--observed", observed
+        if at:
+            rng = _range(at[0], "--at", out)
+            obs, given = _come_up(observed[0], rng, prof, "--observed", sigma, label=at[0])
+            flag, text = "--observed", observed[0]
         else:
             sd = _velocity(sigma, "--sigma", out) if sigma is not None else None
             obs = T.Chrono(
@@ -239,14 +280,22 @@ def register(app, profile_app) -> None:
             res = T.true_mv(prof, obs, settings)
         except T.OutOfReach as exc:
             raise _reach(exc, given, obs.range, prof, flag, text) from None
-        se = T.mv_standard_error(res, obs.sigma, settings) if obs.sigma is not None else None
-        unit = V.display_unit(prof, [obs.given] if at is not None else [])
-        tab, doc = V.mv(res, prof, out, unit, se)
+        bad = T.unexplained(res, settings)
+        if bad is not None:
+            raise _reach(bad, given, obs.range, prof, flag, text)
+        try:
+            row = T.predict(prof, [obs.range], settings).rows[0]
+            before = row.velocity if at == [] else row.elevation
+        except RangeNotReached:
+            before = None
+        unit = V.display_unit(prof, [obs.given] if at else [])
+        tab, doc = V.mv(res, prof, out, unit, prof.rifle.muzzle_velocity, before)
         if fmt not in ("table", "markdown"):  # the table's footer carries them
             for w in res.warnings:
                 note(f"warning: {w}")
         emit([tab], fmt, doc, columns)
         if write:
+            se = res.se("muzzle_velocity")
             t = T.record(
                 prof,
                 method="mv+drag" if res.profile.truing.drag_scale else "mv",
@@ -255,6 +304,7 @@ def register(app, profile_app) -> None:
                 muzzle_velocity=res.muzzle_velocity,
                 standard_errors={"muzzle_velocity": se} if se is not None else None,
                 keep=("drag",),
+                covariance=(res.names, res.covariance),
             )
             _write(profile, prof, t, out, force, "coning true mv")
 
@@ -266,7 +316,7 @@ def register(app, profile_app) -> None:
             Optional[list[str]],
             typer.Option(
                 "--at",
-                help="Range of an observation below Mach 1.2 (repeatable, paired with --observed).",
+                help="Range of an observation, best below Mach 1.2 (repeatable, paired with --observed).",
                 show_default=False,
             ),
         ] = None,
@@ -278,6 +328,9 @@ def register(app, profile_app) -> None:
                 show_default=False,
             ),
         ] = None,
+        sigma: SigmaOpt = None,
+        bc_sd: BcSdOpt = None,
+        smoothness: SmoothnessOpt = None,
         units: UnitsOpt = None,
         fmt: FormatOpt = "table",
         columns: ColumnsOpt = None,
@@ -289,7 +342,7 @@ def register(app, profile_app) -> None:
         date: DateOpt = None,
         overrides: dict = None,
     ):
-        """A drag scale by Mach below Mach 1.2 (1 above it) that gives each come-up you dialed; with the DSF.
+        """A drag-scale curve below Mach 1.2 (1 above it) fitted to the come-ups you dialed, the MV held.
 
         Example: coning true drag 6.5cm-140-eldm --at 1400yd --observed 16.6mil --at 1600yd --observed 21.4mil
         """
@@ -300,22 +353,23 @@ def register(app, profile_app) -> None:
         check_methods(jump_method, None)
         day = _date(date)
         at, observed = at or [], observed or []
-        if not at or len(at) != len(observed):
+        if not at and not observed:
             raise UsageProblem(
-                f"--at and --observed come in pairs (one come-up per range): got {len(at)} --at and "
-                f"{len(observed)} --observed"
+                "give --at RANGE --observed COME-UP pairs (repeatable), e.g. --at 1400yd --observed 16.6mil"
             )
+        _pairs(at, observed)
         _check_write_first(profile, write, force)
         prof, out = load(profile, overrides, units)
         settings = _settings(jump, jump_method, sg, out)
-        obs, givens = [], {}
-        for a, o in zip(at, observed):
-            rng = _range(a, "--at", out)
-            item, given = _come_up(o, rng, prof, "--observed", label=a)
-            obs.append(item)
-            givens[rng] = (given, o)
+        obs, givens = _observations(at, observed, sigma or [], prof, out)
+        spec = T.Spec(
+            muzzle_velocity=False,
+            drag_scale=bc_sd is not None,
+            scale_sd=_bc_sd(bc_sd, prof) if bc_sd is not None else None,
+            smoothness=_smoothness(smoothness),
+        )
         try:
-            res = T.true_drag(prof, obs, settings)
+            res = T.true_drag(prof, obs, spec, settings)
         except T.OutOfReach as exc:
             which = exc.observation or max(obs, key=lambda x: x.range)
             given, text = givens.get(which.range, (None, ""))
@@ -323,8 +377,9 @@ def register(app, profile_app) -> None:
         except InputError as exc:
             raise UsageProblem(f"--at/--observed: {exc}") from None
         unit = V.display_unit(prof, [o.given for o in obs])
-        tab, doc = V.drag(res, prof, out, unit)
-        emit([tab], fmt, doc, columns)
+        tabs, doc = V.drag(res, prof, out, unit)
+        _notes(res, fmt)
+        emit(tabs, fmt, doc, columns)
         if write:
             mv_trued = prof.truing is not None and prof.truing.muzzle_velocity is not None
             t = T.record(
@@ -334,6 +389,8 @@ def register(app, profile_app) -> None:
                 observations=[T.observation(prof, o, "drag", day) for o in obs],
                 drag_scale=res.knots,
                 keep=("mv",),
+                standard_errors=_errors(res) or None,
+                covariance=(res.names, res.covariance),
             )
             _write(profile, prof, t, out, force, "coning true drag")
 
@@ -361,24 +418,29 @@ def register(app, profile_app) -> None:
             Optional[list[str]],
             typer.Option("--observed", help="Come-up dialed there (repeatable).", show_default=False),
         ] = None,
-        sigma: Annotated[
-            Optional[str],
-            typer.Option("--sigma", help="SD of each --observed come-up, e.g. 0.1mil.", show_default=False),
-        ] = None,
+        sigma: SigmaOpt = None,
         mv_sd: Annotated[
             Optional[str],
             typer.Option("--mv-sd", help="Prior SD of the profile's muzzle velocity (ft/s / m/s).", show_default=False),
         ] = None,
-        bc_sd: Annotated[
-            Optional[str],
-            typer.Option(
-                "--bc-sd", help="Prior SD of the BC: lb/in² like --bc, or a percentage such as 3%.", show_default=False
-            ),
-        ] = None,
+        bc_sd: BcSdOpt = None,
+        smoothness: SmoothnessOpt = None,
+        no_curve: Annotated[
+            bool,
+            typer.Option("--no-curve", help="Fit a global drag scale (the BC) only, no drag-scale curve by Mach."),
+        ] = False,
         chrono: ChronoOpt = None,
         chrono_at: ChronoAtOpt = None,
         chrono_sd: Annotated[
             Optional[str], typer.Option("--chrono-sd", help="SD of the chronograph reading.", show_default=False)
+        ] = None,
+        chrono_file: Annotated[
+            Optional[str],
+            typer.Option(
+                "--chrono-file",
+                help="A chronograph or Doppler file (`coning chrono import` reads it): its velocities at distance.",
+                show_default=False,
+            ),
         ] = None,
         units: UnitsOpt = None,
         fmt: FormatOpt = "table",
@@ -391,79 +453,77 @@ def register(app, profile_app) -> None:
         date: DateOpt = None,
         overrides: dict = None,
     ):
-        """Weighted least squares of the muzzle velocity and a global drag scale (the BC) from many observations.
+        """Weighted least squares of the muzzle velocity, a global drag scale and a drag-scale curve below Mach 1.2.
 
         Example: coning true fit 6.5cm-140-eldm --observations range-day.csv --mv-sd 15 --bc-sd 3%
         """
         from .. import truing as T
-        from ..errors import InputError, IOFailure
+        from ..errors import InputError
         from ..output import truing_view as V
 
         check_methods(jump_method, None)
         day = _date(date)
         at, observed = at or [], observed or []
-        if len(at) != len(observed):
-            raise UsageProblem(f"--at and --observed come in pairs: got {len(at)} --at and {len(observed)} --observed")
-        if at and sigma is None:
-            raise UsageProblem("--observed needs --sigma, the standard deviation of a come-up (e.g. 0.1mil)")
-        if observations is None and chrono is None and not at:
+        if at or observed:
+            _pairs(at, observed)
+        if observations is None and chrono is None and not at and chrono_file is None:
             raise UsageProblem(
-                "give --observations FILE.csv, --at RANGE --observed COME-UP pairs with --sigma, "
-                "or --chrono VELOCITY --chrono-at DISTANCE --chrono-sd SD"
+                "give --observations FILE.csv, --at RANGE --observed COME-UP pairs, --chrono-file FILE, "
+                "or --chrono VELOCITY --chrono-at DISTANCE"
             )
-        if (chrono is None) != (chrono_at is None) or (chrono is not None and chrono_sd is None):
+        if (chrono is None) != (chrono_at is None):
             raise UsageProblem(
-                "--chrono, --chrono-at and --chrono-sd go together, e.g. --chrono 2650fps "
-                "--chrono-at 15ft --chrono-sd 10fps"
+                "--chrono and --chrono-at go together, e.g. --chrono 2650fps --chrono-at 15ft --chrono-sd 10fps"
             )
         _check_write_first(profile, write, force)
         prof, out = load(profile, overrides, units)
         settings = _settings(jump, jump_method, sg, out)
-        ups, chronos = [], []
+        ups, chronos, tracks = [], [], []
         if observations is not None:
-            path = Path(observations)
-            try:
-                text = path.read_text(encoding="utf-8")
-            except FileNotFoundError:
-                raise UsageProblem(f"--observations {observations}: no such file") from None
-            except (OSError, UnicodeDecodeError) as exc:
-                raise IOFailure(f"--observations {observations}: cannot read: {exc}") from None
+            text = _read(observations, "--observations")
             try:
                 ups, chronos = T.parse_observations(text, observations, out, prof.rifle.click)
             except InputError as exc:
                 raise UsageProblem(f"--observations {exc}") from None
-        for a, o in zip(at, observed):
-            ups.append(_come_up(o, _range(a, "--at", out), prof, "--observed", sigma, label=a)[0])
+        flagged, _ = _observations(at, observed, sigma or [], prof, out)
+        ups += flagged
         if chrono is not None:
             chronos.append(
                 T.Chrono(
                     _distance(chrono_at, "--chrono-at"),
                     _velocity(chrono, "--chrono", out),
-                    _velocity(chrono_sd, "--chrono-sd", out),
+                    _velocity(chrono_sd, "--chrono-sd", out) if chrono_sd is not None else None,
                     chrono,
                     chrono_at,
                 )
             )
-        mv_prior = _velocity(mv_sd, "--mv-sd", out) if mv_sd is not None else None
-        scale_prior = _bc_sd(bc_sd, prof) if bc_sd is not None else None
+        if chrono_file is not None:
+            from ..truing import chrono as C
+
+            text = _read(chrono_file, "--chrono-file")
+            try:
+                series = C.read(text, chrono_file, out)
+            except InputError as exc:
+                raise UsageProblem(f"--chrono-file {exc}") from None
+            more, tracks = C.observations(series, lambda d: f"{out('range', d):g} {out.unit('range')}")
+            chronos += more
+        spec = T.Spec(
+            muzzle_velocity=True,
+            drag_scale=True,
+            curve=not no_curve,
+            mv_sd=_velocity(mv_sd, "--mv-sd", out) if mv_sd is not None else None,
+            scale_sd=_bc_sd(bc_sd, prof) if bc_sd is not None else None,
+            smoothness=_smoothness(smoothness),
+        )
         try:
-            res = T.fit(prof, ups, chronos, mv_sd=mv_prior, scale_sd=scale_prior, settings=settings)
-        except T.OutOfReach:
-            raise
+            res = T.fit(prof, ups, chronos, tracks, spec=spec, settings=settings)
         except InputError as exc:
-            raise UsageProblem(f"--observations {observations or ''}: {exc}" if observations else str(exc)) from None
+            raise UsageProblem(f"--observations {observations}: {exc}" if observations else str(exc)) from None
         unit = V.display_unit(prof, [o.given for o in ups])
         tabs, doc = V.fit(res, prof, out, unit)
-        if fmt not in ("table", "markdown"):
-            for n in res.notes:
-                note(f"note: {n}")
+        _notes(res, fmt)
         emit(tabs, fmt, doc, columns)
         if write:
-            errors = {"muzzle_velocity": res.mv_se}
-            if res.scale_se is not None:
-                errors["drag_scale"] = res.scale_se
-            if res.correlation is not None:
-                errors["correlation"] = res.correlation
             t = T.record(
                 prof,
                 method="fit",
@@ -471,7 +531,8 @@ def register(app, profile_app) -> None:
                 observations=[T.observation(prof, o, "fit", day) for o in [*ups, *chronos]],
                 muzzle_velocity=res.muzzle_velocity,
                 drag_scale=res.knots,
-                standard_errors=errors,
+                standard_errors=_errors(res),
+                covariance=(res.names, res.covariance),
             )
             _write(profile, prof, t, out, force, "coning true fit")
 
@@ -576,3 +637,88 @@ def _bc_sd(text: str, prof) -> float:
     if not (math.isfinite(value) and 0 < value <= 0.5):
         raise UsageProblem(f"--bc-sd: expected a standard deviation above 0 and at most 50 % of the BC, got {text!r}")
     return value
+
+
+def _flags(flag: str, values: list[str]) -> str:
+    if not values:
+        return f"no {flag}"
+    return " ".join(f"{flag} {v}" for v in values)
+
+
+def _pairs(at: list[str], observed: list[str]) -> None:
+    """Refuse unpaired --at/--observed, naming the one without its partner."""
+    if len(at) == len(observed):
+        return
+    n = min(len(at), len(observed))
+    lone = f"--at {at[n]} has no --observed" if len(at) > n else f"--observed {observed[n]} has no --at"
+    raise UsageProblem(
+        f"{lone}: --at and --observed come in pairs, one come-up per range (got {len(at)} --at and "
+        f"{len(observed)} --observed)"
+    )
+
+
+def _observations(at: list[str], observed: list[str], sigma: list[str], prof, out):
+    """The --at/--observed pairs as come-ups, each with its --sigma (one for all, or one per pair)."""
+
+    if sigma and len(sigma) not in (1, len(at)):
+        raise UsageProblem(
+            f"--sigma: give one for every come-up or one per --at/--observed pair (got {len(sigma)} --sigma for "
+            f"{len(at)} pairs)"
+        )
+    obs, givens, seen = [], {}, {}
+    for k, (a, o) in enumerate(zip(at, observed)):
+        rng = _range(a, "--at", out)
+        sd = sigma[0] if len(sigma) == 1 else (sigma[k] if sigma else None)
+        for r0, (a0, o0) in seen.items():
+            if abs(r0 - rng) < 1e-6:
+                raise UsageProblem(
+                    f"--at {a0} --observed {o0} and --at {a} --observed {o}: the same range twice; give one "
+                    "come-up per range (the centre of the group, with its --sigma)"
+                )
+        seen[rng] = (a, o)
+        item, given = _come_up(o, rng, prof, "--observed", sd, label=a)
+        obs.append(item)
+        givens[rng] = (given, o)
+    return obs, givens
+
+
+def _smoothness(value: Optional[float]) -> float:
+    from .. import truing as T
+
+    if value is None:
+        return T.SMOOTHNESS
+    if not (math.isfinite(value) and 0 < value <= 10):
+        raise UsageProblem(f"--smoothness: expected a standard deviation above 0 and at most 10, got {value:g}")
+    return value
+
+
+def _errors(res) -> dict:
+    out = {}
+    for key in ("muzzle_velocity", "drag_scale"):
+        if res.se(key) is not None:
+            out[key] = res.se(key)
+    c = res.correlation("muzzle_velocity", "drag_scale")
+    if c is not None:
+        out["correlation"] = c
+    return out
+
+
+def _notes(res, fmt: str) -> None:
+    if fmt not in ("table", "markdown"):  # the table's footer carries them
+        for w in res.warnings:
+            note(f"warning: {w}")
+        for n in res.notes:
+            note(f"note: {n}")
+
+
+def _read(path: str, flag: str) -> str:
+    from ..errors import IOFailure
+
+    try:
+        return Path(path).read_text(encoding="utf-8-sig")
+    except FileNotFoundError:
+        raise UsageProblem(f"{flag} {path}: no such file") from None
+    except UnicodeDecodeError:
+        raise UsageProblem(f"{flag} {path}: not a UTF-8 text file") from None
+    except OSError as exc:
+        raise IOFailure(f"{flag} {path}: cannot read: {exc.strerror or exc}") from None

@@ -7,15 +7,12 @@ and in JSON always in both mil and MOA.
 
 from __future__ import annotations
 
-import math
-
 from .. import units as U
 from ..constants import BC_UNIT
 from .render import Column, Tabular, clean
 from .views import conditions, conditions_text, mil, moa
 
 ANGLE_UNITS = {"mil": (U.MIL, "mil"), "moa": (U.MOA, "MOA")}
-POORLY_DETERMINED = 0.1  # a knot whose scale moves more than this for 0.1 mil of come-up is flagged
 
 
 def display_unit(profile, givens=()) -> str:
@@ -168,13 +165,223 @@ def _doc(prof, out, command: str, mv: float, knots, residuals: list[dict], error
     }
 
 
-# --- true mv --------------------------------------------------------------------------------------
+# --- the fits: true mv, true drag, true fit ---------------------------------------------------------
 
 
-def mv(res, prof, out, unit: str, se: float | None = None) -> tuple[Tabular, dict]:
+def _param_rows(res, out) -> tuple[list[dict], list[dict]]:
+    """The parameters as table rows and JSON items (the muzzle velocity in the velocity unit)."""
+    vu = out.unit("velocity")
+    rows, docs = [], []
+    for p in res.parameters:
+        mv = p.name == "muzzle_velocity"
+
+        def v(x, mv=mv):
+            return out("velocity", x) if mv and x is not None else x
+
+        digits = 1 if mv else 4
+        value = f"{v(p.value):.{digits}f}" + (f" {vu}" if mv else "")
+        se = f"± {v(p.se):.{digits}f}" if p.se is not None else "held"
+        prior = "none" if p.prior_sd is None else f"{v(p.prior):.{digits}f} ± {v(p.prior_sd):.{digits}f}"
+        rows.append({"parameter": p.name, "value": value, "se": se, "prior": prior, "status": p.status, "note": p.note})
+        docs.append(
+            {
+                "name": p.name,
+                "unit": vu if mv else "",
+                "value": clean(v(p.value), 4 if mv else 6),
+                "se": clean(v(p.se), 4 if mv else 6) if p.se is not None else None,
+                "prior": clean(v(p.prior), 4 if mv else 6),
+                "prior_sd": clean(v(p.prior_sd), 4 if mv else 6) if p.prior_sd is not None else None,
+                "status": p.status,
+                "note": p.note,
+            }
+        )
+    return rows, docs
+
+
+PARAM_COLUMNS = [
+    Column("parameter", "parameter", None, "left"),
+    Column("value", "value", None),
+    Column("se", "± SE", None),
+    Column("prior", "prior", None),
+    Column("status", "status", None, "left"),
+]
+
+
+def _residual_tables(res, out, unit: str) -> tuple[list[dict], list[dict], list[Column], list[Column]]:
     from ..truing import Chrono
 
-    o = res.observation
+    label = ANGLE_UNITS[unit][1]
+    vu = out.unit("velocity")
+    cols = [
+        Column(out.key("range", "range"), f"range {out.unit('range')}", 0, json_digits=3),
+        Column("given", "observed as", None, "left"),
+        Column("observed", f"observed {label}", 2, json_digits=4),
+        Column("predicted", f"trued {label}", 2, json_digits=4),
+        Column("residual", f"residual {label}", 3, json_digits=5),
+        Column("sigma", f"σ {label}", 3, json_digits=4),
+        Column("normalised", "residual/σ", 2, json_digits=3),
+        Column("mach", "Mach", 3, json_digits=4),
+    ]
+    chrono_cols = [
+        Column(out.key("range", "range"), f"distance {out.unit('range')}", 1, json_digits=3),
+        Column("given", "chronograph", None, "left"),
+        Column("observed", f"observed {vu}", 1, json_digits=3),
+        Column("predicted", f"trued {vu}", 1, json_digits=3),
+        Column("residual", f"residual {vu}", 2, json_digits=4),
+        Column("sigma", f"σ {vu}", 2, json_digits=3),
+        Column("normalised", "residual/σ", 2, json_digits=3),
+    ]
+    rows, chrono_rows = [], []
+    for r in res.residuals:
+        o = r.observation
+        if isinstance(o, Chrono):
+            chrono_rows.append(
+                {
+                    out.key("range", "range"): out("range", o.range),
+                    "given": o.given or f"{out('velocity', o.velocity):.1f} {vu}",
+                    "observed": out("velocity", o.velocity),
+                    "predicted": out("velocity", r.predicted),
+                    "residual": out("velocity", r.residual),
+                    "sigma": out("velocity", r.sigma),
+                    "normalised": r.normalised,
+                }
+            )
+        else:
+            rows.append(
+                {
+                    out.key("range", "range"): out("range", o.range),
+                    "given": o.given or f"{_a(o.value, unit):.2f}",
+                    "observed": _a(o.value, unit),
+                    "predicted": _a(r.predicted, unit),
+                    "residual": _a(r.residual, unit),
+                    "sigma": _a(r.sigma, unit),
+                    "normalised": r.normalised,
+                    "mach": r.mach,
+                }
+            )
+    return rows, chrono_rows, cols, chrono_cols
+
+
+def _chi2_text(res) -> str:
+    if res.p_value is None:
+        return (
+            f"χ² {res.chi2:.2f}, no degrees of freedom left ({res.n_observations} observation"
+            f"{'s' if res.n_observations != 1 else ''} for the parameters): the fit cannot test itself"
+        )
+    return f"χ² {res.chi2:.2f} for {res.dof:.1f} degrees of freedom (p = {res.p_value:.2f})"
+
+
+def _fit_doc(res, prof, out, command: str, **more) -> dict:
+    from ..truing import Chrono
+
+    b = prof.bullet
+    _, params = _param_rows(res, out)
+    residuals = []
+    for r in res.residuals:
+        d = _residual_doc(out, r.observation, r.predicted, r.normalised)
+        if isinstance(r.observation, Chrono):
+            d[out.key("velocity", "sigma")] = clean(out("velocity", r.sigma), 4)
+        else:
+            d["sigma_mil"] = clean(mil(r.sigma), 5)
+            d["mach"] = clean(r.mach, 4)
+        residuals.append(d)
+    se_mv = res.se("muzzle_velocity")
+    errors = {
+        out.key("velocity", "muzzle_velocity"): clean(out("velocity", se_mv), 3) if se_mv is not None else None,
+        "drag_scale": clean(res.se("drag_scale"), 6) if res.se("drag_scale") is not None else None,
+        "correlation": clean(res.correlation("muzzle_velocity", "drag_scale"), 5)
+        if res.correlation("muzzle_velocity", "drag_scale") is not None
+        else None,
+    }
+    n = len(res.names)
+    corr = [
+        [clean(res.correlation(res.names[i], res.names[j]) if i != j else 1.0, 5) for j in range(n)] for i in range(n)
+    ]
+    return _doc(
+        prof,
+        out,
+        command,
+        res.muzzle_velocity,
+        res.knots,
+        residuals,
+        errors,
+        fitted=list(res.names),
+        held=[p.name for p in res.parameters if p.status == "held"],
+        parameters=params,
+        correlation=corr,
+        drag_scale_global=clean(res.scale, 6),
+        bc_equivalent=clean(b.bc / res.scale / BC_UNIT, 5) if b.bc else None,
+        chi2=clean(res.chi2, 4),
+        dof=clean(res.dof, 3),
+        p_value=clean(res.p_value, 4) if res.p_value is not None else None,
+        observations=res.n_observations,
+        iterations=res.iterations,
+        priors={
+            "smoothness": clean(res.smoothness, 4) if res.smoothness is not None else None,
+            "curve_sd": clean(res.curve_sd, 4) if res.curve_sd is not None else None,
+        },
+        warnings=list(res.warnings),
+        notes=list(res.notes),
+        **more,
+    )
+
+
+def fit(res, prof, out, unit: str, *, command: str = "fit", title: str = "", explain=()) -> tuple[list[Tabular], dict]:
+    """``true fit`` and ``true drag``: the residuals, the parameters with their standard errors, χ²."""
+    rows, chrono_rows, cols, chrono_cols = _residual_tables(res, out, unit)
+    prow, _ = _param_rows(res, out)
+    vu = out.unit("velocity")
+    sub = []
+    if res.knots:
+        sub.append(f"drag scale by Mach: {_knots_text(res.knots)}")
+    held_mv = "muzzle_velocity" not in res.names
+    sub.append(f"muzzle velocity {out('velocity', res.muzzle_velocity):.1f} {vu}" + (" (held)" if held_mv else ""))
+    sub.append(_chi2_text(res) + f"; {res.iterations} evaluations of the least squares")
+    sub.append(conditions_text(prof, out))
+    foot = [f"warning: {w}" for w in res.warnings]
+    foot += [f"note: {n}" for n in res.notes]
+    foot += [f"held: {p.name}: {p.note}" for p in res.parameters if p.status == "held" and p.note]
+    if res.smoothness is not None:
+        foot.append(
+            f"priors: each knot of the drag-scale curve 1 ± {res.curve_sd:g}, its second difference per 0.1 Mach "
+            f"0 ± {res.smoothness:g} (--smoothness); the curve is 1 at and above Mach 1.2, linear between knots"
+        )
+    foot += list(explain)
+    foot.append(
+        "residual = trued prediction - observed; ± SE: the standard errors for the observations' σ (taken as "
+        "known); `coning table --truing-uncertainty` carries them to every range"
+    )
+    title = title or f"Fit of muzzle velocity and drag: {prof.name}"
+    tabs = []
+    tables = [(rows, cols), (chrono_rows, chrono_cols)]
+    tables = [t for t in tables if t[0]]
+    for i, (r, c) in enumerate(tables):
+        tabs.append(Tabular(title=title if i == 0 else "", columns=c, rows=r, subtitle=sub if i == 0 else []))
+    tabs.append(Tabular(title="" if tabs else title, columns=PARAM_COLUMNS, rows=prow, footer=foot))
+    return tabs, _fit_doc(res, prof, out, command)
+
+
+def drag(res, prof, out, unit: str) -> tuple[list[Tabular], dict]:
+    return fit(
+        res,
+        prof,
+        out,
+        unit,
+        command="drag",
+        title=f"Truing the drag below Mach 1.2: {prof.name}",
+        explain=[
+            "drag scale: multiplies the drag model's CD inside the solver (velocity, time of flight and wind drift "
+            "follow); fitted by weighted least squares on fixed knots with the muzzle velocity held"
+        ],
+    )
+
+
+def mv(res, prof, out, unit: str, start: float, before: float | None) -> tuple[Tabular, dict]:
+    """``true mv``: one observation, the muzzle velocity alone."""
+    from ..truing import Chrono
+
+    r = res.residuals[0]
+    o = r.observation
     vu = out.unit("velocity")
     chrono = isinstance(o, Chrono)
     if chrono:
@@ -186,26 +393,26 @@ def mv(res, prof, out, unit: str, se: float | None = None) -> tuple[Tabular, dic
             Column("predicted", f"trued {vu}", 1, json_digits=3),
             Column("residual", f"residual {vu}", 3, json_digits=4),
         ]
-        row = _velocity_row(
-            out, o, res.predicted, res.predicted_before if math.isfinite(res.predicted_before) else None
-        )
+        row = _velocity_row(out, o, r.predicted, before)
     else:
         cols = _columns(out, unit, extra=[Column("mach", "Mach", 3, json_digits=4)])
         row = {
             out.key("range", "range"): out("range", o.range),
             "given": o.given or f"{_a(o.value, unit):.2f}",
             "observed": _a(o.value, unit),
-            "before": _a(res.predicted_before, unit) if math.isfinite(res.predicted_before) else None,
-            "predicted": _a(res.predicted, unit),
-            "residual": _a(res.residual, unit),
-            "mach": res.mach,
+            "before": _a(before, unit) if before is not None else None,
+            "predicted": _a(r.predicted, unit),
+            "residual": _a(r.residual, unit),
+            "mach": r.mach,
         }
-    change = res.muzzle_velocity - res.start
+    se = res.se("muzzle_velocity")
+    change = res.muzzle_velocity - start
+    sigma_text = f"{out('velocity', r.sigma):.1f} {vu}" if chrono else f"{_a(r.sigma, unit):.3f} {ANGLE_UNITS[unit][1]}"
     sub = [
         f"trued muzzle velocity {out('velocity', res.muzzle_velocity):.1f} {vu}: {out('velocity', change):+.1f} "
-        f"{vu} from {out('velocity', res.start):.1f}"
-        + (f" (± {out('velocity', se):.1f} {vu} for the observation's σ)" if se is not None else ""),
-        f"at the observation: Mach {res.mach:.3f}, {out('velocity', res.velocity):.1f} {vu}",
+        f"{vu} from {out('velocity', start):.1f}"
+        + (f" (± {out('velocity', se):.1f} {vu} for the observation's σ {sigma_text})" if se is not None else ""),
+        f"at the observation: Mach {r.mach:.3f}",
         conditions_text(prof, out),
     ]
     foot = [f"warning: {w}" for w in res.warnings]
@@ -217,214 +424,25 @@ def mv(res, prof, out, unit: str, se: float | None = None) -> tuple[Tabular, dic
     )
     tab = Tabular(title=f"Truing the muzzle velocity: {prof.name}", columns=cols, rows=[row], subtitle=sub, footer=foot)
     errors = {out.key("velocity", "muzzle_velocity"): clean(out("velocity", se), 3)} if se is not None else None
-    residual = _residual_doc(out, o, res.predicted)
+    residual = _residual_doc(out, o, r.predicted)
+    profile_mv = res.profile.truing.profile_muzzle_velocity if res.profile.truing else start
     doc = _doc(
         prof,
         out,
         "mv",
         res.muzzle_velocity,
-        res.profile.truing.drag_scale,
+        res.profile.truing.drag_scale if res.profile.truing else (),
         [residual],
         errors,
         **{
-            out.key("velocity", "start_muzzle_velocity"): clean(out("velocity", res.start), 3),
+            out.key("velocity", "start_muzzle_velocity"): clean(out("velocity", start), 3),
             out.key("velocity", "change"): clean(out("velocity", change), 3),
-            out.key("velocity", "profile_muzzle_velocity"): clean(out("velocity", res.profile_muzzle_velocity), 3),
-            "mach": clean(res.mach, 4),
-            out.key("velocity", "velocity_at_observation"): clean(out("velocity", res.velocity), 3),
+            out.key("velocity", "profile_muzzle_velocity"): clean(out("velocity", profile_mv), 3),
+            "mach": clean(r.mach, 4),
             "warnings": list(res.warnings),
         },
     )
     return tab, doc
-
-
-# --- true drag ------------------------------------------------------------------------------------
-
-
-def drag(res, prof, out, unit: str) -> tuple[Tabular, dict]:
-    tenth = 0.1 * ANGLE_UNITS[unit][0]
-    extra = [
-        Column("mach", "Mach", 3, json_digits=5),
-        Column("factor", "drag scale", 4, json_digits=6),
-        Column("per_step", f"± per 0.1 {ANGLE_UNITS[unit][1]}", 4, json_digits=5),
-        Column("dsf", "DSF", 4, json_digits=5),
-    ]
-    cols = _columns(out, unit, extra=extra)
-    rows = []
-    for p in res.points:
-        o = p.observation
-        rows.append(
-            {
-                out.key("range", "range"): out("range", o.range),
-                "given": o.given or f"{_a(o.value, unit):.2f}",
-                "observed": _a(o.value, unit),
-                "before": _a(p.predicted_before, unit),
-                "predicted": _a(p.predicted, unit),
-                "residual": _a(p.residual, unit),
-                "mach": p.mach,
-                "factor": p.factor,
-                "per_step": p.per_mil * tenth / U.MIL,
-                "dsf": p.dsf,
-            }
-        )
-    vu = out.unit("velocity")
-    sub = [
-        f"drag scale by Mach: {_knots_text(res.knots)}",
-        f"muzzle velocity {out('velocity', res.muzzle_velocity):.1f} {vu} (kept)",
-        conditions_text(prof, out),
-    ]
-    foot = [
-        "drag scale: multiplies the drag model's CD inside the solver (velocity, time of flight and wind "
-        "drift follow); a knot at the Mach of each observation, solved from the fastest down",
-        f"± per 0.1 {ANGLE_UNITS[unit][1]}: how much the knot's scale moves if its come-up is 0.1 "
-        f"{ANGLE_UNITS[unit][1]} off (later knots move with it): the drag far below Mach 1.2 changes the "
-        "come-up little, so observe well into the transonic and subsonic flight, far apart in Mach",
-        "DSF: Applied Ballistics' drop scale factor, observed / predicted drop before truing",
-    ]
-    poor = [
-        f"warning: the knot at Mach {p.mach:.3f} is poorly determined: 0.1 mil of come-up moves it by "
-        f"{p.per_mil * 0.1:.2f}"
-        for p in res.points
-        if p.per_mil * 0.1 > POORLY_DETERMINED
-    ]
-    foot[:0] = poor
-    tab = Tabular(
-        title=f"Truing the drag below Mach 1.2: {prof.name}", columns=cols, rows=rows, subtitle=sub, footer=foot
-    )
-    residuals = [_residual_doc(out, p.observation, p.predicted) for p in res.points]
-    for d, p in zip(residuals, res.points):
-        d.update(
-            {
-                "mach": clean(p.mach, 5),
-                "factor": clean(p.factor, 6),
-                "dsf": clean(p.dsf, 5),
-                "factor_per_mil": clean(p.per_mil, 5),
-                "before_mil": clean(mil(p.predicted_before), 5),
-                "before_moa": clean(moa(p.predicted_before), 5),
-            }
-        )
-    doc = _doc(
-        prof,
-        out,
-        "drag",
-        res.muzzle_velocity,
-        res.knots,
-        residuals,
-        None,
-        dsf=[{"mach": clean(p.mach, 5), "dsf": clean(p.dsf, 5)} for p in res.points],
-        warnings=[w.removeprefix("warning: ") for w in poor],
-    )
-    return tab, doc
-
-
-# --- true fit -------------------------------------------------------------------------------------
-
-
-def fit(res, prof, out, unit: str) -> tuple[list[Tabular], dict]:
-    from ..truing import Chrono
-
-    cols = [c for c in _columns(out, unit, normalised=True) if c.key != "before"]
-    vu = out.unit("velocity")
-    chrono_cols = [
-        Column(out.key("range", "range"), f"range {out.unit('range')}", 1, json_digits=3),
-        Column("given", "chronograph", None, "left"),
-        Column("observed", f"observed {vu}", 1, json_digits=3),
-        Column("predicted", f"trued {vu}", 1, json_digits=3),
-        Column("residual", f"residual {vu}", 2, json_digits=4),
-        Column("normalised", "residual/σ", 2, json_digits=3),
-    ]
-    rows, chrono_rows = [], []
-    for r in res.residuals:
-        o = r.observation
-        if isinstance(o, Chrono):
-            row = _velocity_row(out, o, r.predicted, None)
-            chrono_rows.append(row)
-        else:
-            row = {
-                out.key("range", "range"): out("range", o.range),
-                "given": o.given or f"{_a(o.value, unit):.2f}",
-                "observed": _a(o.value, unit),
-                "predicted": _a(r.predicted, unit),
-                "residual": _a(r.residual, unit),
-            }
-            rows.append(row)
-        row["normalised"] = r.normalised
-    b = prof.bullet
-    sub = [
-        f"muzzle velocity {out('velocity', res.muzzle_velocity):.1f} ± {out('velocity', res.mv_se):.1f} {vu} "
-        f"(the profile's {out('velocity', res.prior_mv):.1f})"
-    ]
-    if res.scale_se is not None:
-        bc_se = b.bc * res.scale_se / res.scale**2 / BC_UNIT if b.bc else 0.0
-        bc = (
-            (f"; {b.drag_model} BC {b.bc / res.scale / BC_UNIT:.4f} ± {bc_se:.4f} (the profile's {b.bc / BC_UNIT:.4f})")
-            if b.bc
-            else ""
-        )
-        sub.append(f"drag scale {res.scale:.4f} ± {res.scale_se:.4f}{bc}")
-        if res.correlation is not None:
-            sub.append(f"correlation of the two {res.correlation:+.3f}")
-    sub.append(
-        f"χ² {res.chi2:.2f} for {res.dof} degree{'s' if res.dof != 1 else ''} of freedom; "
-        f"{res.iterations} Gauss-Newton iterations"
-    )
-    sub.append(conditions_text(prof, out))
-    priors = []
-    if res.mv_sd:
-        priors.append(f"muzzle velocity {out('velocity', res.prior_mv):.1f} ± {out('velocity', res.mv_sd):.1f} {vu}")
-    if res.scale_sd:
-        priors.append(f"drag scale 1 ± {res.scale_sd:.4f}")
-    foot = [f"note: {n}" for n in res.notes]
-    foot.append("priors: " + ("; ".join(priors) if priors else "none (the observations alone)"))
-    foot.append("residual = trued prediction - observed; standard errors from the observations' σ (taken as known)")
-    tabs = []
-    if rows:
-        tabs.append(
-            Tabular(
-                title=f"Fit of muzzle velocity and drag: {prof.name}",
-                columns=cols,
-                rows=rows,
-                subtitle=sub,
-                footer=[] if chrono_rows else foot,
-            )
-        )
-    if chrono_rows:
-        tabs.append(
-            Tabular(
-                title="" if rows else f"Fit of muzzle velocity and drag: {prof.name}",
-                columns=chrono_cols,
-                rows=chrono_rows,
-                subtitle=[] if rows else sub,
-                footer=foot,
-            )
-        )
-    residuals = [_residual_doc(out, r.observation, r.predicted, r.normalised) for r in res.residuals]
-    errors = {
-        out.key("velocity", "muzzle_velocity"): clean(out("velocity", res.mv_se), 3),
-        "drag_scale": clean(res.scale_se, 6) if res.scale_se is not None else None,
-        "correlation": clean(res.correlation, 5) if res.correlation is not None else None,
-    }
-    doc = _doc(
-        prof,
-        out,
-        "fit",
-        res.muzzle_velocity,
-        res.knots,
-        residuals,
-        errors,
-        fitted=list(res.fitted),
-        drag_scale_global=clean(res.scale, 6),
-        bc_equivalent=clean(b.bc / res.scale / BC_UNIT, 5) if b.bc else None,
-        chi2=clean(res.chi2, 4),
-        dof=res.dof,
-        iterations=res.iterations,
-        notes=list(res.notes),
-        priors={
-            out.key("velocity", "mv_sd"): clean(out("velocity", res.mv_sd), 3) if res.mv_sd else None,
-            "drag_scale_sd": clean(res.scale_sd, 6) if res.scale_sd else None,
-        },
-    )
-    return tabs, doc
 
 
 # --- true sight -----------------------------------------------------------------------------------

@@ -22,6 +22,8 @@ MV_BRACKET = (0.6, 1.5)  # the muzzle velocity is searched from 60 % to 150 % of
 SCALE_BRACKET = (0.5, 2.0)  # and a drag scale from half to twice the drag model's
 MV_TOLERANCE = 1e-4  # m/s
 MV_WARNING = 0.1  # a trued muzzle velocity this far (relative) from the profile's is probably a mistaken input
+
+
 class OutOfReach(SolverError):
     """An observation no muzzle velocity (or drag scale) in the search bracket reproduces.
 
