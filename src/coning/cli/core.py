@@ -26,6 +26,7 @@ from .common import (
 )
 from .hunting import ComeUpsOpt, MinEnergyOpt, MinVelocityOpt, TargetAngleOpt, TargetHeightOpt, TargetSpeedOpt
 from .hunting import options as hunting_options
+from .truing import TruingUncertaintyOpt
 
 VIEW_DRIFT_ORDER = ("mpm", "scf", "paper", "litz")  # coning drift's columns: the physical one first
 
@@ -50,6 +51,7 @@ def register(app, profile_app) -> None:
         min_velocity: MinVelocityOpt = None,
         come_ups: ComeUpsOpt = "absolute",
         target_height: TargetHeightOpt = None,
+        truing_uncertainty: TruingUncertaintyOpt = False,
         corrections: dict = None,
         overrides: dict = None,
     ):
@@ -81,6 +83,13 @@ def register(app, profile_app) -> None:
             from ..output import hunting_view
 
             hunting_view.add_to_table(tab, doc, rt, hunting.compute(rt, extra), out)
+        if truing_uncertainty:
+            from .truing import uncertainty_of
+
+            sds = uncertainty_of(prof, [r.range for r in rt.rows], lambda p, rs: table.build(p, rs, **corrections))
+            from ..output import truing_view
+
+            truing_view.add_uncertainty_to_table(tab, doc, rt, sds, out)
         emit([tab], fmt, doc, columns)
 
     @app.command("stability")

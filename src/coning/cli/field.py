@@ -28,6 +28,7 @@ from .common import (
 )
 from .hunting import ComeUpsOpt, MinEnergyOpt, MinVelocityOpt, TargetAngleOpt, TargetSpeedOpt
 from .hunting import options as hunting_options
+from .truing import TruingUncertaintyOpt
 
 # --- card -------------------------------------------------------------------------------------
 
@@ -120,6 +121,7 @@ def register(app, profile_app) -> None:
         min_energy: MinEnergyOpt = None,
         min_velocity: MinVelocityOpt = None,
         come_ups: ComeUpsOpt = "absolute",
+        truing_uncertainty: TruingUncertaintyOpt = False,
         overrides: dict = None,
     ):
         """Printable dope card: elevation and clicks, wind holds (with spin drift and crosswind jump), transonic range.
@@ -168,6 +170,14 @@ def register(app, profile_app) -> None:
         with progress("computing the card"):
             tables = C.build_tables(prof, view, speeds, ranges, size, sg=sg)
             card = C.layout(tables, view, size=size)
+            if truing_uncertainty:
+                from .. import table as TB
+                from ..output import truing_view
+                from .truing import uncertainty_of
+
+                base = tables.base
+                sds = uncertainty_of(base.profile, [r.range for r in base.rows], lambda p, rs: TB.build(p, rs, sg=sg))
+                card = truing_view.add_uncertainty_to_card(card, base, sds)
             if extra.any:
                 from .. import hunting
                 from ..output import hunting_view

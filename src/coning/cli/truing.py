@@ -83,6 +83,13 @@ SmoothnessOpt = Annotated[
         show_default=False,
     ),
 ]
+TruingUncertaintyOpt = Annotated[
+    bool,
+    typer.Option(
+        "--truing-uncertainty",
+        help="Show ± beside each elevation: the come-up's SD the profile's [truing] leaves (from its covariance).",
+    ),
+]
 ChronoAtOpt = Annotated[
     Optional[str],
     typer.Option("--chrono-at", help="The chronograph's distance from the muzzle, e.g. 15ft.", show_default=False),
@@ -722,3 +729,19 @@ def _read(path: str, flag: str) -> str:
         raise UsageProblem(f"{flag} {path}: not a UTF-8 text file") from None
     except OSError as exc:
         raise IOFailure(f"{flag} {path}: cannot read: {exc.strerror or exc}") from None
+
+
+def uncertainty_of(prof, ranges, build) -> list[float]:
+    """--truing-uncertainty: the SD of the come-up at each range (rad), from the profile's [truing] covariance."""
+    from .. import truing as T
+    from ..errors import InputError
+
+    if prof.truing is None:
+        raise UsageProblem(
+            "--truing-uncertainty: the profile has no [truing] (or --no-truing was given): `coning true fit` or "
+            "`coning true drag` with --write records one with its covariance"
+        )
+    try:
+        return T.elevation_sd(prof, ranges, build=build)
+    except InputError as exc:
+        raise UsageProblem(f"--truing-uncertainty: {exc}") from None

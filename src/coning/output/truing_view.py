@@ -480,3 +480,66 @@ def sight(scale: float, dialed: float, moved: float, prof, out) -> tuple[Tabular
         moved_mil=clean(mil(moved), 5),
     )
     return tab, doc
+
+
+# --- the truing's uncertainty in a table and a card ---------------------------------------------------
+
+
+def _uncertainty_note(profile) -> str:
+    names = ", ".join(profile.truing.covariance_parameters)
+    return (
+        "± (an estimate): one standard deviation of the come-up that the truing leaves, from [truing.covariance] "
+        f"({names}) carried through the solver linearly; not the shot-to-shot dispersion (`coning montecarlo`)"
+    )
+
+
+def add_uncertainty_to_table(tab: Tabular, doc: dict, rt, sds, out) -> None:
+    """``coning table --truing-uncertainty``: the come-up's SD beside each elevation (``elevation_sd_*``)."""
+    from .render import CORE, json_rows
+    from .views import dial_unit
+
+    dial = dial_unit(rt.profile, out)
+    cols = [
+        Column(
+            f"elevation_sd_{u}",
+            f"± elev {ANGLE_UNITS[u][1]}",
+            2 if u == "mil" else 1,
+            json_digits=4,
+            priority=CORE if u == dial else 3,
+        )
+        for u in ("moa", "mil")
+    ]
+    at = next((k for k, c in enumerate(tab.columns) if c.key == f"elevation_{dial}"), len(tab.columns) - 1)
+    tab.columns[at + 1 : at + 1] = [c for c in cols if c.key.endswith(dial)]
+    tab.columns.extend(c for c in cols if not c.key.endswith(dial))
+    for row, sd in zip(tab.rows, sds):
+        row["elevation_sd_moa"] = moa(sd)
+        row["elevation_sd_mil"] = mil(sd)
+    tab.footer[-1:-1] = [_uncertainty_note(rt.profile)]
+    doc["truing_uncertainty"] = {
+        "parameters": list(rt.profile.truing.covariance_parameters),
+        "note": _uncertainty_note(rt.profile),
+    }
+    doc["rows"] = json_rows(tab)
+
+
+def add_uncertainty_to_card(card, base, sds):
+    """``coning card --truing-uncertainty``: each elevation as ``12.34±0.05`` and a note saying what ± is."""
+    from dataclasses import replace
+
+    unit = card.scope_unit
+    scale = U.MOA if unit == "moa" else U.MIL
+    sd_iter = iter(sds)
+    lines = []
+    for line in card.lines:
+        if line.kind == "event":
+            lines.append(line)
+            continue
+        sd = next(sd_iter)
+        cells = list(line.cells)
+        cells[1] = f"{cells[1]}±{sd / scale:.2f}"
+        lines.append(replace(line, cells=tuple(cells)))
+    notes = tuple(card.notes) + (
+        _uncertainty_note(base.profile)[0].upper() + _uncertainty_note(base.profile)[1:] + ".",
+    )
+    return replace(card, lines=tuple(lines), notes=notes)

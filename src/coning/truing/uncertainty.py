@@ -67,20 +67,28 @@ def check(profile: Profile) -> None:
             raise InputError(f"truing.covariance.parameters: {name} has no knot at Mach {km:.2f} in truing.drag_scale")
 
 
-def elevation_sd(profile: Profile, ranges, settings: Settings = Settings()) -> list[float]:
-    """The standard deviation (rad) of the come-up at each range from the truing's covariance."""
+def elevation_sd(profile: Profile, ranges, settings: Settings = Settings(), build=None) -> list[float]:
+    """The standard deviation (rad) of the come-up at each range from the truing's covariance.
+
+    ``build(profile, ranges)``: the range table the come-ups are those of (default: :func:`core.predict`; ``coning
+    table`` and ``coning card`` pass their own, with their corrections)."""
     check(profile)
     t = profile.truing
     names, cov = t.covariance_parameters, t.covariance
     ranges = list(ranges)
-    base = [r.elevation for r in predict(profile, ranges, settings).rows]
+    if build is None:
+
+        def build(p, rs):
+            return predict(p, rs, settings)
+
+    base = [r.elevation for r in build(profile, ranges).rows]
     cols = []
     for i, name in enumerate(names):
         h = math.sqrt(cov[i][i])
         if not h > 0:
             cols.append([0.0] * len(ranges))
             continue
-        moved = [r.elevation for r in predict(perturbed(profile, {name: h}), ranges, settings).rows]
+        moved = [r.elevation for r in build(perturbed(profile, {name: h}), ranges).rows]
         cols.append([(a - b) / h for a, b in zip(moved, base)])
     out = []
     for k in range(len(ranges)):
