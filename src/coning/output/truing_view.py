@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from .. import units as U
 from ..constants import BC_UNIT
-from .render import Column, Tabular, clean
+from .render import LABEL, Column, Tabular, clean
 from .views import conditions, conditions_text, mil, moa
 
 ANGLE_UNITS = {"mil": (U.MIL, "mil"), "moa": (U.MOA, "MOA")}
@@ -199,7 +199,7 @@ def _param_rows(res, out) -> tuple[list[dict], list[dict]]:
 
 
 PARAM_COLUMNS = [
-    Column("parameter", "parameter", None, "left"),
+    Column("parameter", "parameter", None, "left", priority=LABEL, wrap=True),
     Column("value", "value", None),
     Column("se", "± SE", None),
     Column("prior", "prior", None),

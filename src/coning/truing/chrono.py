@@ -10,10 +10,12 @@ Read here (SI out):
 - a plain CSV of ``distance,velocity`` rows (a header naming the columns, units in it such as ``distance (ft)``
   or in each cell) or one ``velocity`` a row (at the muzzle, or a given distance).
 
-The statistics: mean, sample standard deviation (n - 1), extreme spread (highest - lowest) and count at each
+The statistics: mean, sample standard deviation (n - 1; the population SD (n) when the file's own SD line is
+that), extreme spread (highest - lowest) and count at each
 distance. As observations for the fit, a Labradar string is one :class:`fit.Track`: the means at each distance
-share the shots, so their covariance is the shots' sample covariance / n (plus a reading floor); a plain file's
-distances are independent, each mean's SD the SD / sqrt(n).
+share the shots, so their covariance is the shots' sample covariance / n, plus each reading's stated accuracy
+(0.1 %) / n, over the shots seen at every distance; a plain file's distances are independent, each mean's SD
+the SD / sqrt(n).
 """
 
 from __future__ import annotations
@@ -31,7 +33,7 @@ from ..records import dataclass
 from .core import Chrono
 from .fit import VELOCITY_SIGMA, Track
 
-READING_FLOOR = 0.1 * U.FOOT  # m/s: a Doppler reading's own resolution, added in quadrature to each mean's SD
+READING_FLOOR = 0.001  # of the velocity: a Doppler reading's stated accuracy (Labradar: ±0.1 %), per reading
 MAX_FILE = 5_000_000  # characters: a chronograph file is a few kB
 _V_COLUMN = re.compile(r"^v\s*(\d+(?:\.\d+)?)$", re.I)
 
@@ -57,16 +59,30 @@ class Series:
     device: dict  # the file's own header lines, as written (Device ID, Series No, Units ...)
     device_stats: dict  # "average", "highest", "lowest", "spread", "sd" (m/s) and "shots" (int) when given
 
-    def stats(self) -> list[Stats]:
+    def stats(self, ddof: int | None = None) -> list[Stats]:
+        """Each distance's statistics; the SD with ``ddof`` (default :meth:`sd_ddof`: the device's convention)."""
+        ddof = self.sd_ddof() if ddof is None else ddof
         out = []
         for k, d in enumerate(self.distances):
             vals = [s[k] for s in self.shots if k < len(s) and s[k] is not None]
             lost = sum(1 for s in self.shots if k < len(s) and s[k] is None)
             if not vals:
                 continue
-            sd = float(np.std(vals, ddof=1)) if len(vals) > 1 else None
+            sd = float(np.std(vals, ddof=ddof)) if len(vals) > 1 else None
             out.append(Stats(d, float(np.mean(vals)), sd, max(vals) - min(vals), len(vals), lost))
         return out
+
+    def sd_ddof(self) -> int:
+        """1 (the sample SD), unless the file's own SD line is the population SD (n) of its shots and not the
+        sample SD: then 0, so that the SD shown is the one the device shows."""
+        sd = self.device_stats.get("sd")
+        if sd is None:
+            return 1
+        first = [s[0] for s in self.shots if s and s[0] is not None]
+        if len(first) < 2:
+            return 1
+        sample, population = float(np.std(first, ddof=1)), float(np.std(first, ddof=0))
+        return 0 if abs(population - sd) < abs(sample - sd) else 1
 
     def muzzle(self) -> Stats | None:
         s = self.stats()
@@ -268,17 +284,26 @@ def observations(series: Series, label=str) -> tuple[list[Chrono], list[Track]]:
         out = []
         for s in st:
             shot_sd = s.sd if s.sd is not None else VELOCITY_SIGMA
-            out.append(reading(s, math.hypot(shot_sd / math.sqrt(s.count), READING_FLOOR)))
+            out.append(reading(s, math.hypot(shot_sd, READING_FLOOR * s.mean) / math.sqrt(s.count)))
         return out, []
-    ks = [series.distances.index(s.distance) for s in st]
-    full = np.array([[shot[k] for k in ks] for shot in series.shots if all(shot[k] is not None for k in ks)])
-    counts = np.array([s.count for s in st], dtype=float)
-    if len(full) >= 2:
-        cov = np.cov(full, rowvar=False, ddof=1)
-    else:
-        cov = np.full((len(st), len(st)), VELOCITY_SIGMA**2)
-    # the means' covariance: shots at distances j and k shared by min(n_j, n_k) of them
-    n = np.minimum.outer(counts, counts)
-    cov_mean = cov * n / np.outer(counts, counts) + np.eye(len(st)) * READING_FLOOR**2
+    # one track of the shots seen at every distance (a shot lost at one distance would bias that mean)
+    ks = list(range(len(series.distances)))
+    full = [shot for shot in series.shots if all(shot[k] is not None for k in ks)]
+    while len(full) < 2 and len(ks) > 1:
+        ks.pop()
+        full = [shot for shot in series.shots if all(shot[k] is not None for k in ks)]
+    if len(full) < 2:
+        out = []
+        for s in st:
+            shot_sd = s.sd if s.sd is not None else VELOCITY_SIGMA
+            out.append(reading(s, math.hypot(shot_sd, READING_FLOOR * s.mean) / math.sqrt(s.count)))
+        return out, []
+    v = np.array([[shot[k] for k in ks] for shot in full])
+    n = len(full)
+    means = v.mean(axis=0)
+    cov = np.cov(v, rowvar=False, ddof=1).reshape(len(ks), len(ks))
+    # the means' covariance: the shots' / n, plus each reading's own accuracy / n (independent, conservative)
+    cov_mean = cov / n + np.diag((READING_FLOOR * means) ** 2 / n)
+    st = [Stats(series.distances[k], float(means[i]), None, 0.0, n, 0) for i, k in enumerate(ks)]
     readings = tuple(reading(s, math.sqrt(cov_mean[i][i])) for i, s in enumerate(st))
     return [], [Track(readings, tuple(tuple(float(x) for x in row) for row in cov_mean))]
