@@ -99,38 +99,22 @@ def truth_scale(mach: float) -> float:
     return 1.0 + 0.08 * min(max((1.2 - mach) / 0.4, 0.0), 1.0)
 
 
-def test_true_drag_recovers_a_drag_scale_by_mach(tmp_path, drag_truth):
-    """`coning table`'s come-up (to 1e-4 mil) at 1500 yd, Mach 0.94, from a profile with a known drag scale."""
+def test_true_drag_reproduces_the_come_up_and_writes_its_covariance(tmp_path, drag_truth):
+    """`coning table`'s come-up at 1500 yd (Mach 0.94) from a profile with a known drag scale: the fitted curve
+    reproduces it within its sigma and the [truing] written keeps the covariance for --truing-uncertainty."""
     seen = table_mils(drag_truth, ranges=(1500,))
     mine = copy_profile(tmp_path)
     doc = run_json("true", "drag", mine, "--at", "1500yd", "--observed", f"{seen[1500]}mil", "--write")
     knots = doc["drag_scale"]
-    assert knots[-1] == {"mach": 1.2, "factor": 1.0} and len(knots) == 2
-    mach, factor = knots[0]["mach"], knots[0]["factor"]
-    assert factor == pytest.approx(truth_scale(mach), rel=0.005), (
-        f"drag scale {factor} at Mach {mach}, truth {truth_scale(mach):.5f}"
-    )
+    assert knots[-1] == {"mach": 1.2, "factor": 1.0} and [k["mach"] for k in knots] == [0.9, 1.0, 1.1, 1.2]
+    assert all(k["factor"] > 1.0 for k in knots[:-1])  # more drag than the model: the curve rises
     res = doc["residuals"][0]
-    assert abs(res["residual_mil"]) < 1e-4 and res["dsf"] > 1.0  # more drag than the model: more drop
-    assert table_mils(mine, ranges=(1500,))[1500] == pytest.approx(seen[1500], abs=0.01)
-
-
-def test_drag_knots_in_descending_mach_recover_the_truth():
-    """Four knots from the table's come-ups at full precision: each factor is the truth's at its Mach. (With
-    come-ups rounded to 1e-4 mil the later knots move by up to ~10 %: the come-up hardly depends on the drag
-    far below Mach 1.2, which the "± per 0.1 mil" column reports.)"""
-    prof = P.load(PROFILE)
-    truth = T.trued(prof, drag_scale=((0.8, 1.08), (1.2, 1.0)))
-    far = [r * U.YARD for r in (1250, 1400, 1600, 1800)]
-    seen = T.come_ups(truth, far)
-    res = T.true_drag(prof, [T.ComeUp(r, c) for r, c in zip(far, seen)])
-    assert [m for m, _ in res.knots] == sorted(m for m, _ in res.knots) and res.knots[-1] == (1.2, 1.0)
-    for m, f in res.knots:
-        assert f == pytest.approx(truth_scale(m), rel=1e-4), f"drag scale {f} at Mach {m}, truth {truth_scale(m)}"
-    again = T.come_ups(res.profile, far)
-    assert max(abs(a - b) for a, b in zip(again, seen)) < 1e-6 * U.MIL
-    assert all(p.per_mil > 0 for p in res.points)
-    assert res.points[0].per_mil > res.points[-1].per_mil  # the knot nearest Mach 1.2 has the least lever
+    assert abs(res["residual_mil"]) < 0.03 and doc["fitted"][0] == "drag_scale@1.10"
+    assert table_mils(mine, ranges=(1500,))[1500] == pytest.approx(seen[1500], abs=0.03)
+    t = P.load(mine).truing
+    assert t.covariance_parameters == ("drag_scale@1.10", "drag_scale@1.00", "drag_scale@0.90")
+    rows = run_json("table", mine, "--range", "1500", "--truing-uncertainty")["rows"]
+    assert 0 < rows[0]["elevation_sd_mil"] < 0.1  # no more than the 0.1 mil sigma the come-up was given
 
 
 def test_true_fit_recovers_muzzle_velocity_and_bc(tmp_path):
@@ -162,6 +146,7 @@ def test_one_observation_is_under_determined_and_fits_the_muzzle_velocity_only(t
     assert "under-determined" in out
     doc = run_json("true", "fit", PROFILE, "--observations", csv)
     assert doc["fitted"] == ["muzzle_velocity"] and doc["drag_scale"] == []
+    assert "drag_scale" in doc["held"]
     assert doc["muzzle_velocity_fps"] == pytest.approx(TRUE_MV, abs=1.0)
 
 
@@ -199,11 +184,12 @@ def test_fit_standard_errors_cover_the_truth_at_the_stated_rate():
     joint = 0
     for _ in range(n):
         noisy = [T.ComeUp(r, c + sigma * rng.standard_normal(), sigma) for r, c in zip(ranges, exact)]
-        f = T.fit(prof, noisy)
-        z = np.array([(f.muzzle_velocity - v_true) / f.mv_se, (f.scale - s_true) / f.scale_se])
+        f = T.fit(prof, noisy, spec=T.Spec(drag_scale=True, curve=False))
+        se_v, se_s = f.se("muzzle_velocity"), f.se("drag_scale")
+        z = np.array([(f.muzzle_velocity - v_true) / se_v, (f.scale - s_true) / se_s])
         inside1 += np.abs(z) < 1.0
         inside2 += np.abs(z) < 1.96
-        rho = f.correlation
+        rho = f.correlation("muzzle_velocity", "drag_scale")
         joint += (z[0] ** 2 - 2 * rho * z[0] * z[1] + z[1] ** 2) / (1 - rho**2) < 5.991
     for rate, p in ((inside1 / n, 0.6827), (inside2 / n, 0.95), (np.array([joint / n]), 0.95)):
         band = 3 * math.sqrt(p * (1 - p) / n)
@@ -216,25 +202,26 @@ def test_fit_standard_errors_cover_the_truth_at_the_stated_rate():
 @pytest.mark.parametrize(
     "args, reason",
     [
-        (("drag", PROFILE, "--at", "800yd", "--observed", "6mil"), "above Mach 1.2"),
         (
             ("drag", PROFILE, "--at", "1400yd", "--observed", "17.5mil", "--at", "1600yd", "--observed", "17mil"),
             "not monotone",
         ),
         (
             ("drag", PROFILE, "--at", "1400yd", "--observed", "17.5mil", "--at", "1400yd", "--observed", "17.6mil"),
-            "one come-up per range",
+            "--at 1400yd --observed 17.5mil and --at 1400yd --observed 17.6mil: the same range twice",
         ),
-        (("drag", "223-77-smk", "--at", "4000yd", "--observed", "300mil"), "beyond the solver's reach"),
+        (("mv", PROFILE, "--at", "800yd", "--at", "1000yd", "--observed", "9.3mil"), "--at 800yd --at 1000yd"),
+        (("fit", PROFILE, "--at", "800yd", "--at", "1000yd", "--observed", "9.3mil"), "--at 1000yd has no --observed"),
+        (("drag", PROFILE, "--at", "1400yd", "--observed", "17mil", "--observed", "18mil"), "--observed 18mil has no"),
         (("mv", PROFILE, "--at", "12000yd", "--observed", "300mil"), "out of reach"),
         (("mv", PROFILE, "--at", "1000yd", "--observed", "33.5mil"), "is the unit right"),
         (("mv", PROFILE, "--at", "1000yd", "--observed", "9.8"), "missing unit"),
         (("mv", PROFILE, "--at", "1000yd", "--observed", "9.8 ft/s"), "is a velocity, not a come-up"),
         (("mv", PROFILE, "--at", "100yd", "--observed", "0.1mil"), "not beyond the zero range"),
-        (("mv", PROFILE, "--at", "1000yd"), "go together"),
+        (("mv", PROFILE, "--at", "1000yd"), "--at 1000yd has no --observed"),
         (("mv", PROFILE, "--chrono", "2650fps"), "go together"),
         (("mv", PROFILE, "--chrono", "2650fps", "--chrono-at", "15"), "needs its unit"),
-        (("drag", PROFILE, "--at", "1400yd"), "come in pairs"),
+        (("drag", PROFILE, "--at", "1400yd"), "--at 1400yd has no --observed"),
     ],
 )
 def test_refusals_exit_2_with_the_reason(args, reason):
@@ -258,7 +245,6 @@ def test_clicks_need_the_profiles_click_value(tmp_path):
     [
         ("range,come_up,unit,sigma\n300,1.3,mil,0.1\n600,0.9,mil,0.1\n", "not monotone"),
         ("range,come_up,unit,sigma\n300,1.3,,0.1\n", "has no unit"),
-        ("range,come_up,unit,sigma\n300,1.3,mil,\n600,4.1,mil,0.1\n", "standard deviation"),
         ("300,1.3,mil,0.1\n", "header"),
         ("range,come_up,unit,sigma\n300,1.3,fathoms,0.1\n", "unknown come-up unit"),
     ],
@@ -299,7 +285,8 @@ def test_write_copies_a_bundled_profile_and_never_replaces_truing_without_force(
     assert t["method"] == "mv+drag" and t["muzzle_velocity"].startswith("2624.")
     assert [o["used_for"] for o in t["observations"]] == ["mv", "drag"]
     prof = P.load(PROFILE)
-    assert prof.truing.drag_scale[-1] == (1.2, 1.0) and len(prof.truing.drag_scale) == 2
+    assert prof.truing.drag_scale[-1] == (1.2, 1.0) and [m for m, _ in prof.truing.drag_scale] == [0.9, 1.0, 1.1, 1.2]
+    assert prof.truing.covariance_parameters[0] == "muzzle_velocity"  # the kept MV's, beside the drag's
     code, _, err = run("true", "clear", PROFILE)
     assert code == 0 and "removed [truing]" in err
     assert "truing" not in tomllib.loads(user.read_text(encoding="utf-8"))

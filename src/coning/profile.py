@@ -870,7 +870,8 @@ def _observation(r: _Reader, o: dict, prefix: str) -> Observation | None:
     for key in o:
         if key not in _OBSERVATION_KEYS:
             r.problem(prefix + key, f"unknown key; expected one of: {', '.join(_OBSERVATION_KEYS)}")
-    rng = r.quantity(o, "range", prefix, "length", sign="positive")
+    # a chronograph reading may be at the muzzle (a Doppler radar's V0); a come-up is beyond it
+    rng = r.quantity(o, "range", prefix, "length", sign="non-negative" if "velocity" in o else "positive")
     if rng is None and "range" not in o:
         r.problem(prefix + "range", 'missing, e.g. range = "1000 yd"')
     if ("come_up" in o) == ("velocity" in o):

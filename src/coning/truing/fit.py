@@ -70,6 +70,7 @@ STEP_MV = 1e-3  # relative, for the forward-difference Jacobian (far above the z
 STEP_SCALE = 1e-3
 CHI2_IMPLAUSIBLE = 0.01  # two-sided: chi^2 beyond its 1 % tails is implausible
 MV_WARNING = 0.1
+BOUND_TOLERANCE = 1e-4  # relative: a parameter this close to its bound stopped there (the trust region stays inside)
 
 
 def knot_name(mach: float) -> str:
@@ -464,7 +465,7 @@ def fit(
     for i, nme in enumerate(names):
         lo, hi = bounds[i]
         val = values[nme]
-        at = abs(val - lo) <= 1e-6 * max(1.0, abs(lo)) or abs(val - hi) <= 1e-6 * max(1.0, abs(hi))
+        at = abs(val - lo) <= BOUND_TOLERANCE * abs(lo) or abs(val - hi) <= BOUND_TOLERANCE * abs(hi)
         if nme == "muzzle_velocity":
             prior, sd = mv_prior, spec.mv_sd
         elif nme == "drag_scale":
@@ -494,8 +495,9 @@ def fit(
             f"{settings.velocity(v0)}: more than a chronograph or lot change explains; check the ranges, the "
             "come-ups and the zero"
         )
-    knots_out = trued_profile.truing.drag_scale if fit_drag and (knots or spec.drag_scale) else ()
-    if fit_drag and not knots and not spec.drag_scale:
+    global_fitted = "drag_scale" in names
+    knots_out = trued_profile.truing.drag_scale if fit_drag and (knots or global_fitted) else ()
+    if fit_drag and not knots and not global_fitted:
         trued_profile = trued(start, values.get("muzzle_velocity", v0), ())
     cov_t = tuple(tuple(float(v) for v in row) for row in cov)
     if trued_profile.truing is not None:
