@@ -54,6 +54,7 @@ zero_range = "100 yd"
 """
 
 
+CHRONO_SAMPLE = Path(__file__).resolve().parents[1] / "data" / "chrono" / "labradar-sr0007.csv"
 PREPARED = [  # profiles the samples read, made by coning itself (docs/conditions.md, docs/truing.md)
     [
         "profile",
@@ -230,6 +231,8 @@ def samples(scratch: Path) -> list[list[str]]:
             ],
             ["table", str(scratch / "cond.toml"), *u],
             ["table", str(scratch / "trued.toml"), *u],
+            ["table", str(scratch / "trued.toml"), "--range", "1000,1600", "--truing-uncertainty", *u],
+            ["chrono", "import", str(CHRONO_SAMPLE), *u],
             [
                 "montecarlo",
                 str(scratch / "trued.toml"),
