@@ -487,6 +487,16 @@ def fit(
                 nme, val, math.sqrt(max(cov[i][i], 0.0)), prior, sd, "at bound" if at else "fitted", note, (lo, hi)
             )
         )
+    if knots:
+        slowest_seen = values[knot_name(min(knots))]
+        held = [
+            replace(
+                p, value=slowest_seen, note=p.note + f" (at {slowest_seen:.4f}, the value at Mach {min(knots):.1f})"
+            )
+            if p.name.startswith("drag_scale@")
+            else p
+            for p in held
+        ]
     params += held
     if "muzzle_velocity" in values and abs(values["muzzle_velocity"] - v0) > MV_WARNING * v0:
         v = values["muzzle_velocity"]
@@ -560,6 +570,17 @@ def true_mv(profile: Profile, obs: ComeUp | Chrono, settings: Settings = Setting
             settings=settings,
             start=profile,
         )
+        mach = res.residuals[0].mach
+        if mach < TOP_MACH:
+            res = replace(
+                res,
+                warnings=(
+                    f"the bullet is at Mach {mach:.2f} {_at(obs, settings)}, below Mach {TOP_MACH:g}: "
+                    "muzzle-velocity truing belongs to the supersonic part of the flight; below it, true "
+                    "the drag (coning true drag) from a supersonic MV, or both (coning true fit)",
+                    *res.warnings,
+                ),
+            )
     return res
 
 
