@@ -387,7 +387,9 @@ def register(app, profile_app) -> None:
         tabs, doc = V.drag(res, prof, out, unit)
         _notes(res, fmt)
         emit(tabs, fmt, doc, columns)
-        if write:
+        if write and not res.names:
+            note("--write: nothing was fitted, so nothing is written")
+        elif write:
             mv_trued = prof.truing is not None and prof.truing.muzzle_velocity is not None
             t = T.record(
                 prof,

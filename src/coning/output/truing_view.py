@@ -369,7 +369,15 @@ def drag(res, prof, out, unit: str) -> tuple[list[Tabular], dict]:
         unit,
         command="drag",
         title=f"Truing the drag below Mach 1.2: {prof.name}",
-        explain=[
+        explain=(
+            []
+            if res.names
+            else [
+                "nothing fitted: no observation reaches below Mach 1.2; true the muzzle velocity there "
+                "(`coning true mv`), or fit a global drag scale with a BC prior (--bc-sd)"
+            ]
+        )
+        + [
             "drag scale: multiplies the drag model's CD inside the solver (velocity, time of flight and wind drift "
             "follow); fitted by weighted least squares on fixed knots with the muzzle velocity held"
         ],
