@@ -71,7 +71,8 @@ BcSdOpt = Annotated[
     Optional[str],
     typer.Option(
         "--bc-sd",
-        help="Prior SD of the BC (fits a global drag scale): lb/in² like --bc, or a percentage such as 3%.",
+        help="Prior SD of the BC, the global drag scale (true drag fits one only with it): lb/in² like --bc, or a "
+        "percentage such as 3%.",
         show_default=False,
     ),
 ]
@@ -441,7 +442,8 @@ def register(app, profile_app) -> None:
         chrono: ChronoOpt = None,
         chrono_at: ChronoAtOpt = None,
         chrono_sd: Annotated[
-            Optional[str], typer.Option("--chrono-sd", help="SD of the chronograph reading.", show_default=False)
+            Optional[str],
+            typer.Option("--chrono-sd", help="SD of the chronograph reading (default 10 ft/s).", show_default=False),
         ] = None,
         chrono_file: Annotated[
             Optional[str],
