@@ -79,16 +79,13 @@ def test_the_fit_reproduces_consistent_come_ups_and_predicts_the_held_out_range(
     assert not res.warnings
 
 
-def test_seeded_noise_the_held_out_prediction_is_within_its_stated_2_sigma():
-    """40 seeded range days (200 measured once: see docs/truing.md), 0.05 mil noise at 1200/1400/1600 yd: the
-    come-up at 1700 yd lies within 2 stated SDs at least 90 % of the time; no day is refused."""
+def test_seeded_noise_the_held_out_prediction_is_within_its_stated_2_sigma(truth):
+    """40 seeded range days (200 measured once, 95.5 %: docs/truing.md), 0.05 mil noise at 1200/1400/1600 yd:
+    the come-up at 1700 yd lies within 2 stated SDs at least 90 % of the time; no day is refused."""
     prof = P.load(NAME)
-    _, text = P.read_text(NAME)
-    # the truth as a drag-scale truing (the same 10 % step, as knots), so this test needs no file
-    truth_prof = T.trued(prof, drag_scale=((0.99, 1.1), (1.0, 1.0)))
     ranges = [r * YD for r in (1200, 1400, 1600)]
-    exact = T.come_ups(truth_prof, ranges)
-    target = T.come_ups(truth_prof, [1700 * YD])[0]
+    exact = T.come_ups(truth, ranges)
+    target = T.come_ups(truth, [1700 * YD])[0]
     sigma = 0.05 * U.MIL
     rng = np.random.default_rng(2026)
     n, inside = 40, 0
@@ -99,6 +96,24 @@ def test_seeded_noise_the_held_out_prediction_is_within_its_stated_2_sigma():
         sd = T.elevation_sd(res.profile, [1700 * YD])[0]
         inside += abs(predicted - target) <= 2 * sd
     assert inside / n >= 0.9, f"within 2σ {inside}/{n}"
+
+
+def test_two_come_ups_rounded_to_a_click_are_fitted_not_refused(truth):
+    """1000 and 1200 yd, each rounded to 0.1 mil (the earlier knot-per-observation solve refused these)."""
+    prof = P.load(NAME)
+    ranges = [r * YD for r in (1000, 1200)]
+    seen = [round(c / U.MIL, 1) * U.MIL for c in T.come_ups(truth, ranges)]
+    res = T.true_drag(prof, [T.ComeUp(r, c) for r, c in zip(ranges, seen)])
+    assert res.names and all(abs(r.residual) < 0.05 * U.MIL for r in res.residuals)
+
+
+def test_the_mv_prior_is_applied_and_stated():
+    args = ("true", "fit", NAME, "--at", "1000yd", "--observed", "12.2mil", "--at", "1300yd", "--observed", "21mil")
+    free = json.loads(run(*args, "-f", "json")[1])
+    tight = json.loads(run(*args, "--mv-sd", "2", "-f", "json")[1])
+    p = {q["name"]: q for q in tight["parameters"]}["muzzle_velocity"]
+    assert p["prior"] == pytest.approx(2600.0, abs=0.1) and p["prior_sd"] == 2.0 and p["se"] <= 2.0
+    assert abs(tight["muzzle_velocity_fps"] - p["prior"]) <= abs(free["muzzle_velocity_fps"] - p["prior"])
 
 
 def test_one_come_up_far_subsonic_and_two_rounded_to_a_click_are_fitted_not_refused():
