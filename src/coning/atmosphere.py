@@ -92,3 +92,39 @@ def asm_to_icao_bc() -> float:
     thinner than ICAO's, is that much smaller referenced to ICAO (the retardation ρ CD_G/BC is the same;
     the form factor of docs/physics.md §2)."""
     return asm_density() / RHO0
+
+
+# --- field inputs (issue 25): density altitude and the altimeter setting ----------------------------
+
+
+def geometric(geopotential_height: float) -> float:
+    """The geometric altitude of a geopotential one (the inverse of ``geopotential``)."""
+    return EARTH_RADIUS * geopotential_height / (EARTH_RADIUS - geopotential_height)
+
+
+def density_altitude(air: Air) -> float:
+    """The density altitude of ``air`` (m, geometric): the altitude of the ICAO standard atmosphere whose
+    density is this air's (humidity included, as a Kestrel reports it). ICAO Doc 7488/3: ρ = ρ0 (T/T0)^(g0/(L R) - 1)
+    with T = T0 - L H, so H = (T0/L)(1 - (ρ/ρ0)^(1/4.25588))."""
+    h = T0 / LAPSE * (1.0 - (density(air) / RHO0) ** (1.0 / (PRESSURE_EXPONENT - 1.0)))
+    return geometric(h)
+
+
+def from_density_altitude(
+    density_alt: float, temperature: float | None, humidity: float = 0.0, altitude: float = 0.0
+) -> Air:
+    """Station air of the density altitude ``density_alt`` (m): the ICAO density there, at the station
+    ``temperature`` (K; None = the ICAO temperature at the density altitude, so the air is ICAO's there) and
+    ``humidity``; the pressure is what gives that density (``density`` is linear in the pressure)."""
+    std = icao(density_alt)
+    t = std.temperature if temperature is None else temperature
+    rho = std.pressure / (R_AIR * std.temperature)  # ICAO's density at the density altitude
+    moist = Air(temperature=t, pressure=1.0, humidity=humidity, altitude=altitude)
+    return Air(temperature=t, pressure=rho / density(moist), humidity=humidity, altitude=altitude)
+
+
+def station_pressure(altimeter_setting: float, altitude: float) -> float:
+    """Station pressure (Pa) from an altimeter setting (QNH: the pressure reduced to sea level, Pa) at the
+    station ``altitude`` (m): the standard atmosphere's pressure-height relation with QNH for P0,
+    ``p = QNH (1 - L H/T0)^(g0/(L R))``, H geopotential (ICAO Doc 7488/3; the altimeter's own relation)."""
+    return altimeter_setting * (1.0 - LAPSE * geopotential(altitude) / T0) ** PRESSURE_EXPONENT

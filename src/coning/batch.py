@@ -257,6 +257,7 @@ def _segments(sh: Shots, *, wind: bool = True, zero: bool = False) -> list[tuple
             sqrt=np.sqrt,
             wind_vertical=vertical,
             omega=omega,
+            gravity=b.gravity,
         )
         out.append((start, rates))
     return out

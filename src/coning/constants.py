@@ -49,6 +49,15 @@ ASM_DENSITY_TABULATED = 0.0751265 * LB / FOOT**3  # kg/m^3, the published value 
 
 # --- Earth --------------------------------------------------------------------------------------
 EARTH_ROTATION = 7.2921159e-5  # rad/s, sidereal rotation rate (IERS Conventions 2010, Table 1.2 nominal)
+# WGS-84 normal gravity (NIMA TR8350.2, 3rd ed. 2000, ch. 3-4: Table 3.1 defining parameters, Table 3.4,
+# Eq 4-1 Somigliana's closed form and Eq 4-3 its free-air (height) series).
+WGS84_A = 6378137.0  # m, semi-major axis (Table 3.1)
+WGS84_F = 1.0 / 298.257223563  # flattening (Table 3.1)
+WGS84_GAMMA_E = 9.7803253359  # m/s^2, normal gravity at the equator (Table 3.4)
+WGS84_GAMMA_P = 9.8321849378  # m/s^2, normal gravity at the poles (Table 3.4)
+WGS84_K = 0.00193185265241  # Somigliana's constant k = b gamma_p/(a gamma_e) - 1 (Table 3.4)
+WGS84_E2 = 0.00669437999013  # first eccentricity squared (Table 3.3)
+WGS84_M = 0.00344978650684  # m = omega^2 a^2 b/GM (Table 3.4)
 
 # --- bullet modelling -------------------------------------------------------------------------
 KX_INV2_DEFAULT = (

@@ -32,6 +32,9 @@ KEYS = {
     "atmosphere.pressure": "pressure",
     "atmosphere.altitude": "altitude",
     "atmosphere.humidity": "number",
+    "atmosphere.density_altitude": "altitude",
+    "atmosphere.pressure_reference": "text",  # station or sea-level (an altimeter setting)
+    "wind.reference": "text",  # relative (clock or degrees from a head wind) or compass (a true bearing)
     "wind.speed": "wind",
     "wind.from": "direction",
     "table.look_angle": "angle",

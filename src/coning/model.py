@@ -130,6 +130,16 @@ class Wind:
 
 
 @dataclass(frozen=True)
+class FieldInputs:
+    """How the shooter's instrument gave the air and the wind (issue 25), SI, kept to echo them: the air and
+    wind themselves are already resolved from these into ``Profile.air`` and ``Profile.wind``."""
+
+    density_altitude: float | None = None  # m, [atmosphere] density_altitude as given
+    altimeter_setting: float | None = None  # Pa, [atmosphere] pressure with pressure_reference = "sea-level"
+    wind_bearing: float | None = None  # rad, true bearing the wind blows from (wind.reference = "compass")
+
+
+@dataclass(frozen=True)
 class Site:
     latitude: float | None = None  # rad, north positive
     azimuth: float | None = None  # rad, true bearing of fire, clockwise from north
@@ -242,3 +252,4 @@ class Profile:
     shot: ShotSpec = ShotSpec()
     conditions: MuzzleVelocity | None = None  # the muzzle velocity flown and why (rifle.muzzle_velocity)
     truing: Truing | None = None  # [truing], when present and applied
+    field_inputs: FieldInputs = FieldInputs()  # density altitude, altimeter setting, compass wind (as given)

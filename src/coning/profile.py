@@ -18,7 +18,7 @@ from typing import Any
 
 from . import powder as _powder
 from . import units as U
-from .atmosphere import Air, asm_to_icao_bc, icao, speed_of_sound
+from .atmosphere import Air, asm_to_icao_bc, from_density_altitude, icao, speed_of_sound, station_pressure
 from .drag import STANDARD_MODELS, bc_si
 from .errors import ProfileError  # noqa: F401 (re-exported)
 from .inputs import twist_text  # noqa: F401 (re-exported)
@@ -29,6 +29,7 @@ from .model import (  # noqa: F401 (re-exported)
     SCF_SOURCES,
     AeroTable,
     Bullet,
+    FieldInputs,
     Geometry,
     Inertia,
     Methods,
@@ -103,8 +104,10 @@ _SCHEMA: dict[str, Any] = {
         "pressure": ("q", "pressure"),
         "humidity": "frac",
         "altitude": ("q", "length"),
+        "density_altitude": ("q", "length"),
+        "pressure_reference": "str",
     },
-    "wind": {"speed": ("q", "velocity"), "from": "direction", "zones": "list"},
+    "wind": {"speed": ("q", "velocity"), "from": "direction", "zones": "list", "reference": "str"},
     "table": {
         "start": ("q", "length"),
         "stop": ("q", "length"),
@@ -158,6 +161,7 @@ BOUNDS = {
     "atmosphere.temperature": (193.15, 343.15, "-80 to 70 degC"),
     "atmosphere.pressure": (10e3, 120e3, "3 to 35 inHg (100 to 1200 hPa)"),
     "atmosphere.altitude": (-500.0, 11000.0, "-500 to 11000 m"),
+    "atmosphere.density_altitude": (-3000.0, 11000.0, "-3000 to 11000 m (-9800 to 36000 ft)"),
     "zero.temperature": (193.15, 343.15, "-80 to 70 degC"),
     "zero.pressure": (10e3, 120e3, "3 to 35 inHg (100 to 1200 hPa)"),
     "zero.altitude": (-500.0, 11000.0, "-500 to 11000 m"),
@@ -372,7 +376,8 @@ def parse_profile(data: dict, source: str, origins: dict[str, str] | None = None
     click, scope_unit = _scope(r, rf, defaults)
 
     at = data.get("atmosphere", {})
-    air = _air(r, at if isinstance(at, dict) else {}, defaults)
+    field_given: dict = {}
+    air = _air(r, at if isinstance(at, dict) else {}, defaults, given=field_given)
     t = data.get("table", {})
     t = t if isinstance(t, dict) else {}
     units = t.get("units", "imperial")
@@ -448,6 +453,7 @@ def parse_profile(data: dict, source: str, origins: dict[str, str] | None = None
         cant = 0.0
 
     wind = _wind(r, data.get("wind", {}), system, defaults)
+    wind, bearing = _compass_wind(r, data.get("wind", {}), wind, site)
 
     defaults += [f"table.{k}" for k in ("units", "look_angle") if k not in t]
     if units not in U.SYSTEMS:
@@ -487,7 +493,34 @@ def parse_profile(data: dict, source: str, origins: dict[str, str] | None = None
         shot=ShotSpec(cant=cant or 0.0),
         conditions=conditions,
         truing=truing,
+        field_inputs=FieldInputs(wind_bearing=bearing, **field_given),
     )
+
+
+def _compass_wind(r: _Reader, w, wind: Wind, site: Site) -> tuple[Wind, float | None]:
+    """wind.reference = "compass": ``wind.from`` (and each zone's ``from``) is the true bearing the wind
+    blows from, made relative to the line of fire once here: from = bearing - azimuth (a wind from the
+    azimuth of fire is a head wind). (wind, the bearing as given or None)."""
+    w = w if isinstance(w, dict) else {}
+    ref = w.get("reference", "relative")
+    if not isinstance(ref, str) or ref.lower() not in ("relative", "compass"):
+        r.problem("wind.reference", f'expected "relative" or "compass" (a true bearing), got {ref!r}')
+        return wind, None
+    if ref.lower() == "relative":
+        return wind, None
+    if site.azimuth is None:
+        r.problem(
+            "wind.reference",
+            "a compass wind needs the azimuth of fire to be resolved: set [site] azimuth (or --azimuth)",
+        )
+        return wind, None
+    if isinstance(w.get("from"), str) and "oclock" in w["from"].replace(" ", "").replace("'", "").lower():
+        r.problem("wind.from", f'a compass wind is a true bearing such as "250 deg", not a clock: {w["from"]!r}')
+        return wind, None
+    turn = 2 * math.pi
+    zones = tuple(z._replace(direction=(z.direction - site.azimuth) % turn) for z in wind.zones)
+    bearing = wind.direction
+    return replace(wind, direction=(bearing - site.azimuth) % turn, zones=zones), bearing
 
 
 def _drag(r: _Reader, b: dict, source: str):
@@ -932,10 +965,20 @@ def _methods(r: _Reader, c) -> Methods:
 
 
 def _air(
-    r: _Reader, at: dict, defaults: list[str], prefix: str = "atmosphere", current: Air | None = None
+    r: _Reader,
+    at: dict,
+    defaults: list[str],
+    prefix: str = "atmosphere",
+    current: Air | None = None,
+    given: dict | None = None,
 ) -> Air | None:
     """The air of [atmosphere], or of [zero] (``prefix`` "zero"), whose missing keys are the ``current``
-    air's: with a zero altitude, temperature and pressure missing are ICAO's at that altitude."""
+    air's: with a zero altitude, temperature and pressure missing are ICAO's at that altitude.
+
+    [atmosphere] also takes what a Kestrel reads (issue 25): ``density_altitude`` (instead of the pressure:
+    the density of ICAO air there, at the station temperature when given, else ICAO's at the density
+    altitude) and ``pressure_reference = "sea-level"`` (the pressure is an altimeter setting, taken to the
+    station altitude by the standard atmosphere). ``given`` receives them, SI, for the echo."""
     if prefix == "atmosphere":
         std = at.get("standard")
         if std is not None and (not isinstance(std, str) or std.lower() != "icao"):
@@ -977,7 +1020,50 @@ def _air(
             humidity = h / 100.0
     if temperature is None or pressure is None:
         return None
+    if prefix == "atmosphere":
+        return _field_air(r, at, temperature, pressure, humidity, altitude or 0.0, given)
     return Air(temperature=temperature, pressure=pressure, humidity=humidity, altitude=altitude or 0.0)
+
+
+def _field_air(r: _Reader, at: dict, temperature, pressure, humidity, altitude, given) -> Air | None:
+    """[atmosphere] density_altitude and pressure_reference applied to the air read (``_air``)."""
+    ref = at.get("pressure_reference", "station")
+    if not isinstance(ref, str) or ref.lower() not in ("station", "sea-level"):
+        r.problem(
+            "atmosphere.pressure_reference",
+            f'expected "station" or "sea-level" (an altimeter setting), got {ref!r}',
+        )
+        return None
+    air = Air(temperature=temperature, pressure=pressure, humidity=humidity, altitude=altitude)
+    if "density_altitude" in at:
+        if "pressure" in at or ref.lower() != "station":
+            r.problem(
+                "atmosphere.density_altitude",
+                "give the density altitude or the pressure, not both (the density altitude sets the pressure)",
+            )
+            return None
+        da = r.bounded(
+            "atmosphere.density_altitude",
+            r.quantity(at, "density_altitude", "atmosphere.", "length"),
+            at.get("density_altitude"),
+        )
+        if da is None:
+            return None
+        if given is not None:
+            given["density_altitude"] = da
+        t = temperature if "temperature" in at else None
+        return from_density_altitude(da, t, humidity, altitude)
+    if ref.lower() == "sea-level":
+        if "pressure" not in at:
+            r.problem(
+                "atmosphere.pressure_reference", '"sea-level" needs the altimeter setting as [atmosphere] pressure'
+            )
+            return None
+        if given is not None:
+            given["altimeter_setting"] = pressure
+        station = station_pressure(pressure, altitude)
+        return Air(temperature=temperature, pressure=station, humidity=humidity, altitude=altitude)
+    return air
 
 
 # --- shooting conditions (issue 13) -------------------------------------------------------------
@@ -1594,9 +1680,16 @@ def load(
     if not truing:
         data.pop("truing", None)
     origins = {}
-    for dotted, (flag, value) in (overrides or {}).items():
+    given = overrides or {}
+    for dotted, (flag, value) in given.items():
         set_key(data, dotted, value)
         origins[dotted] = flag
+    at = data.get("atmosphere")
+    if isinstance(at, dict):  # a density altitude and a pressure exclude each other: the command line's wins
+        if "atmosphere.density_altitude" in given and "atmosphere.pressure" not in given:
+            at.pop("pressure", None)
+        elif "atmosphere.pressure" in given and "atmosphere.density_altitude" not in given:
+            at.pop("density_altitude", None)
     return parse_profile(data, source, origins)
 
 

@@ -12,13 +12,14 @@ from dataclasses import replace
 from . import aero as _aero
 from . import drag as _drag
 from . import drift as _drift
+from . import gravity as _gravity
 from . import jump as _jump
 from . import mpm as _mpm
 from . import stability as _stab
 from . import trajectory as _traj
 from .atmosphere import density, speed_of_sound
 from .constants import YARD
-from .errors import InputError, RangeNotReached, UnstableError
+from .errors import AeroInputError, InputError, RangeNotReached, UnstableError
 from .model import DRIFT_METHOD_ALIASES, DRIFT_METHODS, JUMP_METHODS, SCF_SOURCES, Profile  # noqa: F401 (re-exported)
 from .records import dataclass
 
@@ -82,6 +83,7 @@ def shot(profile: Profile, *, wind: bool = True, step: float | None = None) -> _
         zero_offset_right=z.offset_right if z else 0.0,
         bc_bands=bands,
         drag_scale=profile.truing.drag_scale if profile.truing is not None else (),
+        gravity=_gravity.site_gravity(site.latitude, profile.air.altitude)[0],
     )
 
 
@@ -159,18 +161,7 @@ def stability(
             sg_override=sg,
             coning_angle=coning_angle,
         ), None
-    sh = shot(profile, wind=False, step=DENSE_STEP)
-    traj = _traj.solve(sh, [at_range], dense=True, events=False)
-    drag_coverage(profile, min(r.mach for r in traj.rows), m.mach, "the flight to that range")
-    samples = [r for r in traj.dense if r.range <= at_range + 1e-9]
-    airs = [_traj.air_along(sh, r) for r in samples]
-    speeds = [r.mach * a for r, (_, a) in zip(samples, airs)]
-    spins = _stab.spin_history(
-        [r.time for r in samples], speeds, [r.mach for r in samples], [rho for rho, _ in airs], mdl, m.spin
-    )
-    row = traj.rows[-1]
-    rho, a = airs[-1]
-    temp = profile.air.temperature * (a / m.speed_of_sound) ** 2
+    (row, here), *_ = _conditions_along(profile, mdl, [at_range], coning_angle)
     scale = None
     if sg is not None:
         muzzle_sg = _stab.analyse(
@@ -183,19 +174,86 @@ def stability(
             pressure=m.pressure,
         ).sg
         scale = sg / muzzle_sg
-    here = dict(
-        velocity=speeds[-1],
-        mach=row.mach,
-        spin=spins[-1],
-        rho=rho,
-        temperature=temp,
-        pressure=m.pressure * (rho / m.rho) * (temp / m.temperature),
-        coning_angle=coning_angle,
-    )
     st = _stab.analyse(mdl, **here)
     if scale is not None:
         st = _stab.analyse(mdl, **here, sg_override=st.sg * scale)
     return st, row
+
+
+def _conditions_along(profile: Profile, mdl, ranges, coning_angle: float = math.radians(0.1)) -> list:
+    """[(row, the flight condition there as ``stability.analyse`` takes it)] at each of ``ranges`` along the
+    calm trajectory, the spin decayed along it (``stability.spin_history``): one dense flight for all."""
+    m = muzzle(profile)
+    stops = sorted({float(r) for r in ranges})
+    sh = shot(profile, wind=False, step=DENSE_STEP)
+    traj = _traj.solve(sh, stops, dense=True, events=False)
+    drag_coverage(profile, min(r.mach for r in traj.rows), m.mach, "the flight to that range")
+    samples = [r for r in traj.dense if r.range <= stops[-1] + 1e-9]
+    airs = [_traj.air_along(sh, r) for r in samples]
+    speeds = [r.mach * a for r, (_, a) in zip(samples, airs)]
+    spins = _stab.spin_history(
+        [r.time for r in samples], speeds, [r.mach for r in samples], [rho for rho, _ in airs], mdl, m.spin
+    )
+    index = {r.range: k for k, r in enumerate(samples)}
+    out = []
+    for row in traj.rows:
+        k = index.get(row.range)
+        if k is None:  # a range the dense steps merged away: the nearest sample
+            k = min(range(len(samples)), key=lambda j: abs(samples[j].range - row.range))
+        rho, a = airs[k]
+        temp = profile.air.temperature * (a / m.speed_of_sound) ** 2
+        here = dict(
+            velocity=speeds[k],
+            mach=row.mach,
+            spin=spins[k],
+            rho=rho,
+            temperature=temp,
+            pressure=m.pressure * (rho / m.rho) * (temp / m.temperature),
+            coning_angle=coning_angle,
+        )
+        out.append((row, here))
+    return out
+
+
+@dataclass(frozen=True)
+class DynamicRow:
+    """Dynamic stability at one range (MEB ch. 10, ``stability.dynamic_stability``): Sd, the damping
+    exponents of the fast and slow modes (1/s, positive = growing, negative = damped) and whether the flight is stable there
+    (``1/Sg < Sd (2 - Sd)``, MEB ch. 10)."""
+
+    range: float
+    mach: float
+    sg: float
+    sd: float
+    fast_rate: float  # 1/s
+    slow_rate: float  # 1/s
+    stable: bool
+    growth: float  # exp(∫ λ_slow dt) from the muzzle: how much the slow mode's amplitude has grown
+
+
+def dynamic_along(profile: Profile, ranges) -> tuple[DynamicRow, ...] | None:
+    """Sd and the fast and slow modes' growth rates at each of ``ranges`` along the calm flight, the spin
+    decayed, with the slow mode's growth factor from the muzzle (the trapezoid over the rows, so the rows
+    should be dense enough: a table's are). None when the aerodynamics lack the pitch damping or the Magnus
+    moment (CMq+CMα̇, CMpα) that linear theory needs, or the bullet is gyroscopically unstable somewhere."""
+    try:
+        mdl = model(profile)
+        stops = sorted({float(r) for r in ranges} | {0.0})
+        out, growth, prev = [], 0.0, None
+        for row, here in _conditions_along(profile, mdl, stops):
+            st = _stab.analyse(mdl, **here)
+            d = st.dynamic
+            if d is None:
+                return None
+            if prev is not None:
+                growth += 0.5 * (prev[1] + d.lambda_slow) * (row.time - prev[0])
+            prev = (row.time, d.lambda_slow)
+            out.append(
+                DynamicRow(row.range, row.mach, st.sg, d.sd, d.lambda_fast, d.lambda_slow, d.stable, math.exp(growth))
+            )
+    except (UnstableError, AeroInputError, RangeNotReached):
+        return None
+    return tuple(out)
 
 
 # --- crosswind jump -------------------------------------------------------------------------

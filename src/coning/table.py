@@ -51,6 +51,9 @@ class TableRow:
     coriolis_horizontal: float = 0.0  # the part of windage due to it (right +)
     cant: float = 0.0  # the part of windage due to cant (right +)
     cant_vertical: float = 0.0  # the part of -drop due to cant (up +, never positive)
+    # On a sloped LOS (issue 25): ``elevation`` is solved (``solved_hold``); the rules beside it, for comparison.
+    elevation_rifleman: float | None = None  # rad: the level hold at the horizontal distance R cos θ
+    elevation_cosine: float | None = None  # rad: the level hold at R, times cos θ
 
 
 @dataclass(frozen=True)
@@ -74,8 +77,12 @@ class RangeTable:
     sg: float | None = None
     notes: tuple[str, ...] = field(default=())
     sources: dict[str, str] = field(default_factory=dict)
-    # (slant range, hold by the rifleman's rule, the table's hold), rad, at the last row of a sloped LOS
-    rifleman_rule: tuple[float, float, float] | None = None
+    # (slant range, hold by the rifleman's rule, the table's solved point-mass hold, hold by the cosine rule),
+    # rad, at the last row of a sloped LOS
+    rifleman_rule: tuple[float, float, float, float] | None = None
+    # Dynamic stability along the calm flight at each row (solution.dynamic_along), when linear theory has
+    # the coefficients it needs (CMq+CMα̇ and CMpα); () otherwise.
+    dynamic: tuple = ()
 
 
 def dial_angles(range_: float, drop: float, windage: float) -> tuple[float, float]:
@@ -292,18 +299,25 @@ def build(
     sight = sight_scale(profile)
     rows = []
     cant = profile.shot.cant
+    sloped = profile.table.look_angle != 0.0
+    holds = inclined_holds(sh, elevation, traj.rows) if sloped else {}
     for r in traj.rows:
         j = _jump.impact_offset(jump_angle, r.range)
         sd = drift_by_range.get(r.range, 0.0)
         drop = r.drop - j
         windage = r.windage + sd
         el, wd = dial_angles(r.range, drop, windage)
+        solved, by_rule, by_cosine = holds.get(r.range, (None, None, None))
+        # The point-mass part of the hold solved on the slant line; the corrections' angles on top of it.
+        shift = solved - math.atan2(r.drop, r.range) if solved is not None else 0.0
+        el += shift
         c_right = c_up = 0.0
         if cant and r.range > 0:
             bore = r.range * math.tan(elevation + el) - profile.rifle.sight_height
             c_right, c_up = _traj.cant_offset(bore, cant)
             drop, windage = drop - c_up, windage + c_right
             el, wd = dial_angles(r.range, drop, windage)
+            el += shift
         el, wd = el / sight, wd / sight  # the scope moves sight_scale x what is dialed
         rows.append(
             TableRow(
@@ -324,6 +338,8 @@ def build(
                 coriolis_horizontal=r.coriolis_horizontal,
                 cant=c_right,
                 cant_vertical=c_up,
+                elevation_rifleman=None if by_rule is None else by_rule / sight,
+                elevation_cosine=None if by_cosine is None else by_cosine / sight,
             )
         )
     if rows:
@@ -331,8 +347,18 @@ def build(
         dc = Correction(dc.name, dc.applied, dc.method, dc.detail, rows[-1].spin_drift, dc.angle)
     stab = corr.stability
     last = traj.rows[-1] if traj.rows else None
-    rule = rifleman_rule(sh, elevation, last) if last and profile.table.look_angle and last.range > 0 else None
+    rule = None
+    if last is not None and sloped and last.range > 0:
+        solved, by_rule, by_cosine = holds[last.range]
+        rule = (last.range, by_rule, solved, by_cosine)
+    dyn = ()
+    if stab is not None and stab.dynamic is not None:
+        try:
+            dyn = _sol.dynamic_along(profile, ranges) or ()
+        except SolverError:
+            dyn = ()
     return RangeTable(
+        dynamic=dyn,
         profile=profile,
         elevation=elevation,
         rows=tuple(rows),
@@ -346,16 +372,57 @@ def build(
     )
 
 
-def rifleman_rule(sh: _traj.Shot, elevation: float, last: _traj.Row) -> tuple[float, float, float]:
-    """(slant range, the rifleman's-rule hold, the point-mass hold) at a row of a sloped LOS, rad: the rule
-    holds for the level distance R cos θ what the level trajectory needs there; the table's rows are at
-    slant range R with gravity across the sloped LOS (the point mass of docs/physics.md §2)."""
+HOLD_TOLERANCE = 1e-5  # m: the solved bullet passes within this of the target on the sight line
+HOLD_ITERATIONS = 12
+
+
+def solved_hold(sh: _traj.Shot, elevation: float, row: _traj.Row) -> float:
+    """The dial (rad, up +) that puts the bullet on the sight line at ``row``'s slant range: the bore angle
+    ``e`` for which the trajectory flown at the look angle, in the shot's wind and Earth rotation, crosses the
+    LOS there (drop 0), less the zero's bore angle ``elevation``. Newton's first step with
+    d(drop)/d(e) ~ -R, then secants, from the straight-line guess ``atan(drop/R)``. On a level LOS the two
+    agree to second order; on a sloped one, dialing turns the trajectory against gravity's component along
+    the LOS, and ``atan(drop/R)`` is off by ~0.2 MOA at 1000 yd and ±30° (issue 25)."""
+    x = row.range
+    e0, y0 = elevation, row.drop
+    e1 = elevation + math.atan2(row.drop, x)
+    for _ in range(HOLD_ITERATIONS):
+        y1 = _traj.solve(sh, [x], e1, events=False).rows[0].drop
+        if abs(y1) < HOLD_TOLERANCE:
+            return e1 - elevation
+        slope = (y1 - y0) / (e1 - e0) if e1 != e0 else -x
+        if not slope < 0:
+            slope = -x
+        e0, y0, e1 = e1, y1, e1 - y1 / slope
+    raise SolverError(f"cannot solve the hold at {x:.1f} m on the sloped sight line")
+
+
+def inclined_holds(sh: _traj.Shot, elevation: float, rows) -> dict[float, tuple[float, float, float]]:
+    """{slant range: (solved hold, rifleman's-rule hold, cosine-rule hold)}, rad, for the rows of a sloped
+    LOS. Solved: ``solved_hold``. The rifleman's rule holds for slant range R what a level shot needs at the
+    horizontal distance R cos θ; the "improved" cosine rule holds the level hold at R times cos θ (Litz,
+    *Applied Ballistics for Long-Range Shooting*, on inclined fire). Both level holds are flown level, calm
+    and on a non-rotating Earth from the same bore angle, and are shown only for comparison."""
     from dataclasses import replace
 
-    level = replace(sh, look_angle=0.0, latitude=None, azimuth=None)
-    horizontal = last.range * math.cos(sh.look_angle)
-    row = _traj.solve(level, [horizontal], elevation, events=False).rows[0]
-    return last.range, math.atan2(row.drop, horizontal), math.atan2(last.drop, last.range)
+    look = sh.look_angle
+    level = replace(sh, look_angle=0.0, latitude=None, azimuth=None, wind_speed=0.0, wind_zones=())
+    wanted = [r for r in rows if r.range > 0]
+    if not wanted:
+        return {}
+    stops = sorted({r.range for r in wanted} | {r.range * math.cos(look) for r in wanted})
+    flat = {q.range: q for q in _traj.solve(level, stops, elevation, events=False).rows}
+    out = {}
+    for r in wanted:
+        h = r.range * math.cos(look)
+        q_h = flat[min(flat, key=lambda x: abs(x - h))]
+        q_r = flat[min(flat, key=lambda x: abs(x - r.range))]
+        out[r.range] = (
+            solved_hold(sh, elevation, r),
+            math.atan2(q_h.drop, q_h.range),
+            math.atan2(q_r.drop, q_r.range) * math.cos(look),
+        )
+    return out
 
 
 def condition_notes(profile: Profile, lowest_mach: float | None = None) -> tuple[str, ...]:

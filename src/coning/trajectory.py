@@ -76,6 +76,8 @@ class Shot:
     bc_bands: tuple[tuple[float, float], ...] = ()
     # Drag scale: (Mach, factor) knots multiplying CD, piecewise linear, constant beyond the ends.
     drag_scale: tuple[tuple[float, float], ...] = ()
+    # Gravity (m/s^2): standard unless the site's latitude gives WGS-84 normal gravity (gravity.py, issue 25).
+    gravity: float = G0
 
     @property
     def area(self) -> float:
@@ -235,10 +237,11 @@ def shot_rates(
     sqrt=math.sqrt,
     wind_vertical=0.0,
     omega=None,
+    gravity=G0,
 ):
     """``make_rates`` for a shot: drag constant ``k = S i/(2m)``, the wind (horizontal, plus an upward
     ``wind_vertical``) turned into the (possibly inclined) LOS frame, gravity's components in it, and the
-    Earth's rotation ``omega`` in the LOS frame or None. Shot values may be numpy arrays (pass numpy's
+    Earth's rotation ``omega`` in the LOS frame or None; ``gravity`` the local g (m/s^2). Shot values may be numpy arrays (pass numpy's
     ``cos``/``sin``); ``look`` is one angle for all."""
     sin_l, cos_l = math.sin(look), math.cos(look)
     wx, wz = wind_components(wind_speed, wind_from, cos, sin) if wind else (0.0, 0.0)
@@ -248,7 +251,9 @@ def shot_rates(
     else:
         v_wind = (wx * cos_l + wv * sin_l, -wx * sin_l + wv * cos_l, wz)
     k_drag = area * form_factor / (2.0 * mass)
-    return make_rates(k_drag, cd, v_wind, -G * sin_l, -G * cos_l, sin_l, cos_l, rho0, a0, t0, sqrt, omega), v_wind
+    return make_rates(
+        k_drag, cd, v_wind, -gravity * sin_l, -gravity * cos_l, sin_l, cos_l, rho0, a0, t0, sqrt, omega
+    ), v_wind
 
 
 def wind_segments(shot: Shot) -> tuple[tuple[float, float, float, float], ...]:
@@ -273,11 +278,16 @@ class _Segment(NamedTuple):
 class _Model:
     """The equations of motion of a shot: one ``_Segment`` per wind along the range, and ``launch``."""
 
-    __slots__ = ("segments", "launch")
+    __slots__ = ("segments", "launch", "edges")
 
-    def __init__(self, segments: tuple[_Segment, ...], launch):
+    def __init__(self, segments: tuple[_Segment, ...], launch, edges: tuple[float, ...] = ()):
         self.segments = segments
         self.launch = launch
+        self.edges = edges  # Mach of each BC-band edge (a jump in CD), decreasing: exact step ends
+
+    def edges_below(self, mach: float) -> list[float]:
+        """The BC-band edges a bullet at ``mach`` will still cross, in the order it crosses them."""
+        return [e for e in self.edges if e < mach]
 
     @property
     def rates(self):
@@ -329,6 +339,7 @@ def _model(shot: Shot, *, wind: bool = True, level: bool = False, zero: bool = F
             wind=wind,
             wind_vertical=vertical,
             omega=omega,
+            gravity=shot.gravity,
         )
 
         def mach(x, s):
@@ -358,7 +369,29 @@ def _model(shot: Shot, *, wind: bool = True, level: bool = False, zero: bool = F
             horizontal * math.sin(windage),
         )
 
-    return _Model(tuple([segment(*w) for w in winds]), launch)
+    return _Model(tuple([segment(*w) for w in winds]), launch, band_edges(shot.bc_bands, a0))
+
+
+def band_edges(bands, a0: float) -> tuple[float, ...]:
+    """The Mach numbers, decreasing, where a BC band's factor changes (``drag.modulated`` reads the band
+    from M a0): every threshold but the lowest, whose band applies below it too."""
+    return tuple(sorted({v / a0 for (v, f), (_, f_below) in zip(bands[1:], bands) if f != f_below}, reverse=True))
+
+
+def _advance(seg: _Segment, x: float, s, x_next: float, edges: list[float], m: float):
+    """One RK4 step from ``x`` to ``x_next``, ended and restarted exactly at every BC-band edge it crosses
+    (``edges``, decreasing Mach, popped as crossed): CD jumps there, and an RK4 step across a jump is only
+    first-order accurate (0.76 in at 1000 yd for 50 yd steps, issue 25). Returns (state at x_next, and the
+    start, state and Mach of the last sub-step, for the Mach events' refinement)."""
+    s1 = rk4_step(seg.rates, x, s, x_next - x)
+    while edges:
+        m1 = seg.mach(x_next, s1)
+        if m1 > edges[0]:
+            break
+        x, s = _refine(seg, x, s, m, x_next, s1, m1, edges.pop(0))
+        m = seg.mach(x, s)
+        s1 = rk4_step(seg.rates, x, s, x_next - x) if x_next > x else s
+    return s1, x, s, m
 
 
 def step_grid(stops, step: float) -> list[float]:
@@ -389,8 +422,16 @@ def _height_at(model: _Model, shot: Shot, elevation: float, x_target: float) -> 
     n = max(1, math.ceil(x_target / shot.step))
     h = x_target / n
     vmin = shot.min_velocity
-    for _ in range(n):
-        s = rk4_step(rates, x, s, h)
+    seg = model.segments[0]
+    m = seg.mach(x, s) if model.edges else 0.0
+    edges = model.edges_below(m)
+    for k in range(n):
+        if edges:
+            x_next = x_target if k == n - 1 else x + h
+            s, _, _, m = _advance(seg, x, s, x_next, edges, m)
+            m = seg.mach(x_next, s)
+        else:
+            s = rk4_step(rates, x, s, h)
         x += h
         if not (s[3] > 0.0 and s[3] * s[3] + s[4] * s[4] >= vmin * vmin):
             raise TrajectoryError(
@@ -639,11 +680,15 @@ def _solve(shot: Shot, stops: list[float], elevation: float, dense: bool, events
     thresholds = [(TRANSONIC_MACH, "transonic"), (SUBSONIC_MACH, "subsonic")] if events else []
     thresholds = [th for th in thresholds if m_prev > th[0]]
     vmin2 = shot.min_velocity**2
+    edges = model.edges_below(m_prev)
     for seg, nodes in pieces:
         rates, mach = seg.rates, seg.mach
         for x_next in nodes:
             s_prev, x_prev = s, x
-            s = rk4_step(rates, x, s, x_next - x)
+            if edges:  # the Mach events below refine within the last sub-step
+                s, x_sub, s_sub, m_sub = _advance(seg, x, s, x_next, edges, mach(x, s))
+            else:
+                s, x_sub = rk4_step(rates, x, s, x_next - x), x
             x = x_next
             v2 = s[3] * s[3] + s[4] * s[4] + s[5] * s[5]
             if not (s[3] > 0.0 and v2 >= vmin2 and math.isfinite(v2)):
@@ -663,7 +708,10 @@ def _solve(shot: Shot, stops: list[float], elevation: float, dense: bool, events
                 m_now = mach(x, s)
                 while thresholds and m_now <= thresholds[0][0]:
                     target, name = thresholds.pop(0)
-                    xe, se = _refine(seg, x_prev, s_prev, m_prev, x, s, m_now, target)
+                    if x_sub != x_prev and m_sub > target:
+                        xe, se = _refine(seg, x_sub, s_sub, m_sub, x, s, m_now, target)
+                    else:
+                        xe, se = _refine(seg, x_prev, s_prev, m_prev, x, s, m_now, target)
                     t_dx_e = (
                         t_dx_prev + _t_dx_step(xe - x_prev, s_prev[0], s_prev[3], se[0], se[3]) if closed_form else 0.0
                     )
@@ -687,11 +735,15 @@ def time_to_mach(shot: Shot, target: float, elevation: float | None = None, limi
     m_prev = model.mach(x, s)
     if m_prev <= target:
         return _row(shot, model.mach, elevation, 0.0, s, kind=f"mach {target:g}")
+    edges = model.edges_below(m_prev)
     while x < limit:
         seg = model.at(x)
         x_next = x + shot.step
         s_prev, x_prev = s, x
-        s = rk4_step(seg.rates, x, s, shot.step)
+        if edges:
+            s, x_prev, s_prev, m_prev = _advance(seg, x, s, x_next, edges, m_prev)
+        else:
+            s = rk4_step(seg.rates, x, s, shot.step)
         x = x_next
         if not (s[3] > 0.0 and math.isfinite(s[3])):
             return None

@@ -76,8 +76,11 @@ _FLAG_KEYS = {
     "pressure": "atmosphere.pressure",
     "altitude": "atmosphere.altitude",
     "humidity": "atmosphere.humidity",
+    "density_altitude": "atmosphere.density_altitude",
+    "pressure_ref": "atmosphere.pressure_reference",
     "wind": "wind.speed",
     "wind_from": "wind.from",
+    "wind_ref": "wind.reference",
     "look_angle": "table.look_angle",
     "latitude": "site.latitude",
     "azimuth": "site.azimuth",
@@ -103,6 +106,12 @@ _HELP = {
     "pressure": "Station pressure (inHg / hPa).",
     "altitude": "Altitude (ft / m).",
     "humidity": "Relative humidity, percent.",
+    "density_altitude": "Density altitude (ft / m), as a Kestrel gives it: the air's density; replaces the "
+    "pressure (the temperature, when given, still sets the speed of sound).",
+    "pressure_ref": "station (default) or sea-level: --pressure is an altimeter setting (QNH), taken to the "
+    "station by the standard atmosphere at --altitude.",
+    "wind_ref": "relative (default: --wind-from a clock or degrees from a head wind) or compass (--wind-from "
+    "a true bearing such as 250deg, resolved with --azimuth).",
     "wind": "Wind speed (mph / m/s).",
     "wind_from": "Wind from: a clock ('9oclock', from the left) or degrees clockwise from a head wind "
     "('90deg', from the right); a bare number is refused.",

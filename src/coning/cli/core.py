@@ -112,7 +112,8 @@ def register(app, profile_app) -> None:
         if not 0 < coning_angle < 90:
             raise UsageProblem(f"--coning-angle: expected degrees between 0 and 90, got {coning_angle!r}")
         st, row = solution.stability(prof, sg=sg, at_range=at_range, coning_angle=math.radians(coning_angle))
-        tab, doc = views.stability(st, row, prof, out)
+        along = solution.dynamic_along(prof, prof.table.ranges) if st.dynamic is not None else None
+        tab, doc = views.stability(st, row, prof, out, along)
         emit([tab], fmt, doc, columns)
 
     @app.command("twist")

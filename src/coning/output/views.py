@@ -180,15 +180,39 @@ def condition_lines(rt, out: Out) -> list[str]:
             )
             + "; the shot flies in the current conditions"
         )
+    warning = dynamic_warning(getattr(rt, "dynamic", ()), out)
+    if warning:
+        lines.append(warning)
     if rt.rifleman_rule is not None:
-        slant, by_rule, hold = rt.rifleman_rule
+        slant, by_rule, hold, by_cosine = rt.rifleman_rule
+        u = dial_unit(p, out)
+        ang = moa if u == "moa" else mil
+        lab = ANGLE_LABEL[u]
         lines.append(
             f"look angle {math.degrees(p.table.look_angle):+.1f}°: rows are at slant range along the sight "
-            f"line, each with the hold for that slant range: {moa(hold):.2f} MOA at {out('range', slant):.0f} "
-            f"{out.unit('range')} (point mass); the rifleman's rule (the level hold at R cos θ) gives "
-            f"{moa(by_rule):.2f} MOA"
+            f"line; each hold is solved, the dial that flies the bullet onto the sight line at that slant range: "
+            f"{ang(hold):.2f} {lab} at {out('range', slant):.0f} {out.unit('range')} (point mass); for comparison "
+            f"only, the rifleman's rule (the level hold at R cos θ) gives {ang(by_rule):.2f} {lab} and the cosine "
+            f"rule (the level hold at R times cos θ) {ang(by_cosine):.2f} {lab}"
         )
     return lines
+
+
+def dynamic_warning(rows, out: Out) -> str:
+    """The warning of a flight that linear theory finds dynamically unstable somewhere (MEB ch. 10), from
+    ``solution.dynamic_along``'s rows; "" when it is stable all along (or cannot be told)."""
+    bad = [r for r in rows if not r.stable]
+    if not bad:
+        return ""
+    first, last = bad[0], rows[-1]
+    return (
+        f"WARNING dynamically unstable from {out('range', first.range):.0f} {out.unit('range')} "
+        f"(Sd {first.sd:.3f}, Sg {first.sg:.2f}; stable needs 1/Sg < Sd (2 - Sd)): by linear theory the "
+        f"slow mode grows at {first.slow_rate:+.2f}/s there and ×{last.growth:.3g} by "
+        f"{out('range', last.range):.0f} {out.unit('range')}, so a yaw from the muzzle grows instead of "
+        "damping; the cause is the Magnus moment CMpα against the pitch damping (docs/corrections.md). A real "
+        "bullet's nonlinear aerodynamics may limit the yaw; the table assumes it flies point first"
+    )
 
 
 def conditions_text(profile, out: Out) -> str:
@@ -281,6 +305,15 @@ def range_table(rt, out: Out) -> tuple[Tabular, dict]:
         )
     if p.shot.cant:
         cols.append(Column(out.key("drop", "cant"), f"cant {out.unit('drop')}", 2, json_digits=3, priority=7))
+    dynamic = {d.range: d for d in getattr(rt, "dynamic", ())}
+    if dynamic:
+        cols.append(Column("sd", "Sd", 3, json_digits=4, priority=9))
+        cols.append(Column("slow_mode_rate_per_s", "slow 1/s", 2, json_digits=4, priority=9))
+    sloped = bool(p.table.look_angle)
+    if sloped:  # the solved hold is the elevation column; JSON names it and carries the rules beside it
+        for name, label in (("solved", "solved"), ("rifleman", "rifleman's"), ("cosine", "cosine")):
+            for u in ("moa", "mil"):
+                cols.append(Column(f"elevation_{name}_{u}", f"{label} {ANGLE_LABEL[u]}", 2, json_digits=4, priority=9))
     rows = []
     for r in rt.rows:
         row = {
@@ -306,6 +339,18 @@ def range_table(rt, out: Out) -> tuple[Tabular, dict]:
             row[out.key("drop", "coriolis_horizontal")] = out("drop", r.coriolis_horizontal)
         if p.shot.cant:
             row[out.key("drop", "cant")] = out("drop", r.cant)
+        if dynamic:
+            d = dynamic.get(r.range)
+            row["sd"] = d.sd if d else None
+            row["slow_mode_rate_per_s"] = d.slow_rate if d else None
+        if sloped:
+            for name, value in (
+                ("solved", r.elevation),
+                ("rifleman", r.elevation_rifleman),
+                ("cosine", r.elevation_cosine),
+            ):
+                v = r.elevation if value is None else value  # the muzzle row: 0 by every rule
+                row[f"elevation_{name}_moa"], row[f"elevation_{name}_mil"] = moa(v), mil(v)
         rows.append(row)
     b, rf = p.bullet, p.rifle
     title = f"{p.name}: {b.name}, {out('velocity', rf.muzzle_velocity):.0f} {out.unit('velocity')}"
@@ -360,6 +405,9 @@ def range_table(rt, out: Out) -> tuple[Tabular, dict]:
             out.key("range", "slant_range"): clean(out("range", rt.rifleman_rule[0]), 3),
             "point_mass_moa": clean(moa(rt.rifleman_rule[2]), 4),
             "rifleman_rule_moa": clean(moa(rt.rifleman_rule[1]), 4),
+            "elevation_solved_moa": clean(moa(rt.rifleman_rule[2]), 4),
+            "elevation_solved_mil": clean(mil(rt.rifleman_rule[2]), 4),
+            "cosine_rule_moa": clean(moa(rt.rifleman_rule[3]), 4),
         },
         "events": [
             {
@@ -419,7 +467,9 @@ def _fmt_num(v: float) -> str:
     return f"{v:.{min(digits, 6)}f}"
 
 
-def stability(st, row, profile, out: Out) -> tuple[Tabular, dict]:
+def stability(st, row, profile, out: Out, along=None) -> tuple[Tabular, dict]:
+    """The stability at one point; ``along``: ``solution.dynamic_along`` at the profile's table ranges
+    (Sd and the modes' rates row by row, with a warning when the flight is dynamically unstable anywhere)."""
     c = st.coefficients
     src = st.sources
     b = profile.bullet
@@ -472,6 +522,14 @@ def stability(st, row, profile, out: Out) -> tuple[Tabular, dict]:
         "inputs (docs/physics.md §3).",
     ]
     foot += drag_notes(profile, None if row is None else row.mach)
+    warning = dynamic_warning(along or (), out)
+    if warning:
+        foot.append(warning)
+    elif along:
+        foot.append(
+            f"dynamically stable along the flight to {out('range', along[-1].range):.0f} {out.unit('range')} "
+            f"(Sd {min(d.sd for d in along):.3f} to {max(d.sd for d in along):.3f}; linear theory, MEB ch. 10)"
+        )
     tab = _kv(f"Stability of {b.name} at the {where}", items, foot)
     coning_key = out.key("small", "coning_radius")
     doc = {
@@ -514,6 +572,22 @@ def stability(st, row, profile, out: Out) -> tuple[Tabular, dict]:
         "lambda1_per_s": clean(dyn.lambda_fast, 4) if dyn else None,
         "lambda2_per_s": clean(dyn.lambda_slow, 4) if dyn else None,
         "dynamically_stable": dyn.stable if dyn else None,
+        "fast_mode_rate_per_s": clean(dyn.lambda_fast, 4) if dyn else None,
+        "slow_mode_rate_per_s": clean(dyn.lambda_slow, 4) if dyn else None,
+        "flight": [
+            {
+                out.key("range", "range"): clean(out("range", d.range), 3),
+                "mach": clean(d.mach, 4),
+                "sg": clean(d.sg, 4),
+                "sd": clean(d.sd, 4),
+                "fast_mode_rate_per_s": clean(d.fast_rate, 4),
+                "slow_mode_rate_per_s": clean(d.slow_rate, 4),
+                "slow_mode_growth": clean(d.growth, 4),
+                "dynamically_stable": d.stable,
+            }
+            for d in (along or ())
+        ],
+        "dynamically_stable_in_flight": None if not along else all(d.stable for d in along),
         "verdict": st.verdict,
         "sources": src,
     }
