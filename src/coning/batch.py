@@ -34,6 +34,7 @@ import numpy as np
 from . import drag as _drag
 from . import trajectory as _traj
 from .atmosphere import Air, density, speed_of_sound
+from .constants import LAPSE
 from .records import dataclass
 
 
@@ -196,10 +197,11 @@ def drag_function(machs, cds):
     return cd
 
 
-def modulated(cd, a0, bands=(), knots=()):
+def modulated(cd, a0, bands=(), knots=(), frozen=None):
     """``drag.modulated`` over arrays: the BC-band factor (Sierra's rule, each band above its velocity, the
-    velocity M a0 with a0 each shot's firing-point speed of sound) and the drag scale (piecewise linear
-    in Mach, constant beyond the ends) multiplying ``cd``; ``cd`` itself when both are empty."""
+    velocity M a0 with a0 each shot's firing-point speed of sound; ``frozen.factor`` instead while it is
+    set, ``_FrozenBand``) and the drag scale (piecewise linear in Mach, constant beyond the ends)
+    multiplying ``cd``; ``cd`` itself when both are empty."""
     if not bands and not knots:
         return cd
     thresholds = np.array([v for v, _ in bands], dtype=float)
@@ -209,7 +211,9 @@ def modulated(cd, a0, bands=(), knots=()):
 
     def cd_modulated(mach):
         c = cd(mach)
-        if factors.size:
+        if frozen is not None and frozen.factor is not None:
+            c = c * frozen.factor
+        elif factors.size:
             k = np.searchsorted(thresholds, mach * a0, side="left") - 1
             c = c * factors[np.clip(k, 0, None)]
         if kf.size:
@@ -229,7 +233,9 @@ def _segments(sh: Shots, *, wind: bool = True, zero: bool = False) -> list[tuple
     else:
         rho, a0, t0 = sh.rho, sh.speed_of_sound, sh.temperature
     look = b.zero_look_angle if zero else b.look_angle
-    cd = modulated(drag_function(b.drag_mach, b.drag_cd), a0, b.bc_bands, b.drag_scale)
+    edges, factors = _traj.band_factors(b.bc_bands)
+    frozen = _FrozenBand() if edges else None
+    cd = modulated(drag_function(b.drag_mach, b.drag_cd), a0, b.bc_bands, b.drag_scale, frozen)
     omega = _traj.earth_rotation(b.latitude, b.azimuth, look) if b.rotating_earth == "3d" and not zero else None
     winds = [(0.0, sh.wind_speed, sh.wind_from, 0.0)]
     if wind and not zero:
@@ -239,8 +245,10 @@ def _segments(sh: Shots, *, wind: bool = True, zero: bool = False) -> list[tuple
             else:
                 winds.append((start, speed, wfrom, vertical))
     out = []
+    sin_l, cos_l = math.sin(look), math.cos(look)
+    lapse_t = LAPSE / t0
     for start, speed, wfrom, vertical in winds:
-        rates, _ = _traj.shot_rates(
+        rates, v_wind = _traj.shot_rates(
             b.area,
             b.mass,
             sh.form_factor,
@@ -259,8 +267,89 @@ def _segments(sh: Shots, *, wind: bool = True, zero: bool = False) -> list[tuple
             omega=omega,
             gravity=b.gravity,
         )
+        rates.band_speed = _band_speed(v_wind, lapse_t, sin_l, cos_l)
+        rates.band = (frozen, np.array(factors))
         out.append((start, rates))
     return out
+
+
+def _band_speed(v_wind, lapse_t, sin_l, cos_l):
+    """The speed the BC bands are read at, M a0 = |u|/sqrt(T/T0) (``modulated``), as a function of (x, state)."""
+    wx, wy, wz = v_wind
+
+    def speed(x, s):
+        ux, uy, uz = s[3] - wx, s[4] - wy, s[5] - wz
+        ratio = 1.0 - lapse_t * (x * sin_l + s[1] * cos_l)
+        return np.sqrt((ux * ux + uy * uy + uz * uz) / ratio)
+
+    return speed
+
+
+def band_edges(bands) -> tuple[float, ...]:
+    """The velocities (m/s, decreasing) where a BC band's factor changes (``trajectory.band_factors``)."""
+    return _traj.band_factors(bands)[0]
+
+
+class _FrozenBand:
+    """The BC-band factor per shot that ``modulated`` applies while ``_advance`` flies a sub-step inside one
+    band (None: read the band at every evaluation). Local to one batch's rates, set and cleared by
+    ``_advance`` alone."""
+
+    __slots__ = ("factor",)
+
+    def __init__(self):
+        self.factor = None
+
+
+def _advance(rates, x, s, x_next, edges):
+    """``trajectory._advance`` for a batch: one RK4 step, ended and restarted exactly at a BC-band edge
+    for every shot that crosses one inside it (each shot its own crossing, found by Illinois' regula falsi
+    on RK4 sub-steps from ``x``), each sub-step flown with its band's factor fixed (``_FrozenBand``); a step
+    no shot crosses an edge in costs two speed evaluations."""
+    if not edges:
+        return _traj.rk4_step(rates, x, s, x_next - x)
+    frozen, factors = rates.band
+    speed = rates.band_speed
+    k = (np.asarray(speed(x, s))[..., None] <= np.asarray(edges)).sum(axis=-1)  # edges crossed: the band
+    try:
+        frozen.factor = factors[k]
+        h = x_next - x
+        s1 = _traj.rk4_step(rates, x, s, h)
+        for j, vt in enumerate(edges):
+            f1 = speed(x_next, s1) - vt
+            crossed = (k == j) & (f1 <= 0)
+            if not crossed.any():
+                continue
+            f0 = speed(x, s) - vt
+            lo, hi = np.zeros_like(f0), np.ones_like(f0)
+            f_lo, f_hi = np.where(crossed, np.maximum(f0, 0.0), 1.0), np.where(crossed, f1, -1.0)
+            side = np.zeros(f0.shape, dtype=np.int8)
+            theta = lo + (hi - lo) * f_lo / (f_lo - f_hi)
+            for _ in range(40):
+                st = _traj.rk4_step(rates, x, s, theta * h)
+                f = np.where(crossed, speed(x + theta * h, st) - vt, 0.0)
+                if np.all(np.abs(f) < 1e-6):  # m/s: ~1e-6 m along the range
+                    break
+                above = f > 0
+                lo, f_lo = np.where(above, theta, lo), np.where(above, f, f_lo)
+                hi, f_hi = np.where(above, hi, theta), np.where(above, f_hi, f)
+                # Illinois: an end kept twice running has its value halved, so the bracket closes from both sides
+                f_hi = np.where(above & (side == 1), 0.5 * f_hi, f_hi)
+                f_lo = np.where(~above & (side == -1), 0.5 * f_lo, f_lo)
+                side = np.where(above, 1, -1).astype(np.int8)
+                theta = lo + (hi - lo) * f_lo / (f_lo - f_hi)
+            xe = x + theta * h
+            se = _traj.rk4_step(rates, x, s, theta * h)
+            k = np.where(crossed, k + 1, k)
+            frozen.factor = factors[k]
+            rest = _traj.rk4_step(rates, xe, se, x_next - xe)
+            s1 = tuple(np.where(crossed, a, b) for a, b in zip(rest, s1))
+            x = np.where(crossed, xe, x)
+            s = tuple(np.where(crossed, a, b) for a, b in zip(se, s))
+            h = x_next - x
+    finally:
+        frozen.factor = None
+    return s1
 
 
 def _rates(sh: Shots, *, wind: bool = True, level: bool = False):
@@ -309,8 +398,9 @@ def _heights_at_zero(rates, sh: Shots, elevation: np.ndarray):
     s, x = _launch(sh, elevation, zero=True), 0.0
     ok = np.ones(sh.size, dtype=bool)
     vmin2 = sh.base.min_velocity**2
+    edges = band_edges(sh.base.bc_bands)
     for _ in range(steps):
-        s = _traj.rk4_step(rates, x, s, h)
+        s = _advance(rates, x, s, x + h, edges)
         x += h
         ok &= _alive(s, vmin2, with_vz=False)
     return s[1] - sh.base.zero_offset_up, ok
@@ -437,13 +527,14 @@ def solve(sh: Shots, ranges, elevation=None) -> Rows:
             states[0], reached[:, 0] = s, alive
         x = 0.0
         grid = _traj.step_grid(sorted(set(stops) | set(starts)) if starts else stops, sh.base.step)
+        edges = band_edges(sh.base.bc_bands)
         for x_next in grid:
             if starts and x >= starts[0]:
                 while starts and x >= starts[0]:
                     starts.pop(0)
                 rates = next(r for start, r in reversed(segments) if x >= start)
             s_prev = s
-            s = _traj.rk4_step(rates, x, s, x_next - x)
+            s = _advance(rates, x, s, x_next, edges)
             if closed is not None:
                 q = q + _traj._t_dx_step(x_next - x, s_prev[0], s_prev[3], s[0], s[3])
             x = x_next
@@ -484,11 +575,12 @@ def impact(sh: Shots, distance, elevation=None, *, steps: int | None = None) -> 
         alive = np.isfinite(elev)
         x = np.zeros(sh.size)
         q = 0.0
+        edges = band_edges(sh.base.bc_bands)
         for k in range(nodes.shape[1]):
             x_next = nodes[:, k]
             rates = segments[0][1] if not starts.size else _zoned_rates(sh, segments, x)
             s_prev = s
-            s = _traj.rk4_step(rates, x, s, x_next - x)
+            s = _advance(rates, x, s, x_next, edges)
             if closed is not None:
                 h = x_next - x
                 q = q + np.where(h > 0, _traj._t_dx_step(h, s_prev[0], s_prev[3], s[0], s[3]), 0.0)
@@ -508,4 +600,12 @@ def _zoned_rates(sh: Shots, segments, x: np.ndarray):
         parts = [r(x_, y, vx, vy, vz) for r in every]
         return tuple(np.choose(zone, [np.broadcast_to(p[c], zone.shape) for p in parts]) for c in range(6))
 
+    speeds = [r.band_speed for r in every]
+
+    def band_speed(x_, s):
+        parts = [f(x_, s) for f in speeds]
+        return np.choose(zone, [np.broadcast_to(p, zone.shape) for p in parts])
+
+    rates.band_speed = band_speed
+    rates.band = every[0].band  # one frozen factor for all the zones' rates (``_segments``)
     return rates

@@ -273,6 +273,9 @@ class _Segment(NamedTuple):
     start: float  # m along the LOS: these rates apply from here on
     rates: object
     mach: object
+    # With BC-band edges: the rates of each band, fastest first, its factor fixed (``_advance`` flies each
+    # sub-step between edges in one band, as a step that ends exactly at the edge must).
+    bands: tuple = ()
 
 
 class _Model:
@@ -316,38 +319,47 @@ def _model(shot: Shot, *, wind: bool = True, level: bool = False, zero: bool = F
     wind = wind and not zero
     rho0, a0, t0 = density(air), speed_of_sound(air), air.temperature
     sin_l, cos_l = math.sin(look), math.cos(look)
-    cd = _drag.interpolator(shot.drag_mach, shot.drag_cd)
+    plain_cd = _drag.interpolator(shot.drag_mach, shot.drag_cd)
+    cd = plain_cd
     if shot.bc_bands or shot.drag_scale:
-        cd = _drag.modulated(cd, a0, shot.bc_bands, shot.drag_scale)
+        cd = _drag.modulated(plain_cd, a0, shot.bc_bands, shot.drag_scale)
+    edge_speeds, factors = band_factors(shot.bc_bands)
+    band_cds = (
+        tuple(_drag.modulated(plain_cd, a0, ((0.0, f),), shot.drag_scale) for f in factors) if edge_speeds else ()
+    )
     omega = None
     if shot.latitude is not None and shot.azimuth is not None and not zero:
         omega = earth_rotation(shot.latitude, shot.azimuth, look)
     lapse_t = LAPSE / t0
 
     def segment(start, speed, wind_from, vertical) -> _Segment:
-        rates, v_wind = shot_rates(
-            shot.area,
-            shot.mass,
-            shot.form_factor,
-            cd,
-            speed,
-            wind_from,
-            look,
-            rho0,
-            a0,
-            t0,
-            wind=wind,
-            wind_vertical=vertical,
-            omega=omega,
-            gravity=shot.gravity,
-        )
+        def rates_with(drag):
+            return shot_rates(
+                shot.area,
+                shot.mass,
+                shot.form_factor,
+                drag,
+                speed,
+                wind_from,
+                look,
+                rho0,
+                a0,
+                t0,
+                wind=wind,
+                wind_vertical=vertical,
+                omega=omega,
+                gravity=shot.gravity,
+            )
+
+        rates, v_wind = rates_with(cd)
+        bands = tuple(rates_with(c)[0] for c in band_cds)
 
         def mach(x, s):
             ux, uy, uz = s[3] - v_wind[0], s[4] - v_wind[1], s[5] - v_wind[2]
             ratio = 1.0 - lapse_t * (x * sin_l + s[1] * cos_l)
             return math.sqrt(ux * ux + uy * uy + uz * uz) / (a0 * math.sqrt(ratio))
 
-        return _Segment(start, rates, mach)
+        return _Segment(start, rates, mach, bands)
 
     if not wind:
         winds = ((0.0, 0.0, 0.0, 0.0),)
@@ -369,29 +381,46 @@ def _model(shot: Shot, *, wind: bool = True, level: bool = False, zero: bool = F
             horizontal * math.sin(windage),
         )
 
-    return _Model(tuple([segment(*w) for w in winds]), launch, band_edges(shot.bc_bands, a0))
+    return _Model(tuple([segment(*w) for w in winds]), launch, tuple(v / a0 for v in edge_speeds))
+
+
+def band_factors(bands) -> tuple[tuple[float, ...], tuple[float, ...]]:
+    """(edges, factors) of BC bands (``Shot.bc_bands``, increasing velocity, each applying above its
+    velocity, the lowest below it too; ``drag.band_index``): the velocities (m/s, decreasing) where the
+    factor changes, and the factor above the first edge, then below each edge in turn (one more than
+    the edges). No edges (one band, or all equal): ((), ())."""
+    edges = sorted({v for (v, f), (_, f_below) in zip(bands[1:], bands) if f != f_below}, reverse=True)
+    if not edges:
+        return (), ()
+    thresholds = [v for v, _ in bands]
+    below = [bands[max(_drag.band_index(thresholds, v), 0)][1] for v in edges]  # at v itself: the band below
+    return tuple(edges), (bands[-1][1], *below)
 
 
 def band_edges(bands, a0: float) -> tuple[float, ...]:
     """The Mach numbers, decreasing, where a BC band's factor changes (``drag.modulated`` reads the band
-    from M a0): every threshold but the lowest, whose band applies below it too."""
-    return tuple(sorted({v / a0 for (v, f), (_, f_below) in zip(bands[1:], bands) if f != f_below}, reverse=True))
+    from M a0)."""
+    return tuple(v / a0 for v in band_factors(bands)[0])
 
 
 def _advance(seg: _Segment, x: float, s, x_next: float, edges: list[float], m: float):
     """One RK4 step from ``x`` to ``x_next``, ended and restarted exactly at every BC-band edge it crosses
-    (``edges``, decreasing Mach, popped as crossed): CD jumps there, and an RK4 step across a jump is only
+    (``edges``, decreasing Mach, popped as crossed), each sub-step flown in one band (``_Segment.bands``):
+    CD jumps at an edge, and an RK4 step across a jump, or with a stage that reads the other band, is only
     first-order accurate (0.76 in at 1000 yd for 50 yd steps, issue 25). Returns (state at x_next, and the
-    start, state and Mach of the last sub-step, for the Mach events' refinement)."""
-    s1 = rk4_step(seg.rates, x, s, x_next - x)
+    start, state and Mach of the last sub-step, and the segment with its band's rates, for the Mach
+    events' refinement)."""
+    band = seg._replace(rates=seg.bands[len(seg.bands) - 1 - len(edges)])
+    s1 = rk4_step(band.rates, x, s, x_next - x)
     while edges:
         m1 = seg.mach(x_next, s1)
         if m1 > edges[0]:
             break
-        x, s = _refine(seg, x, s, m, x_next, s1, m1, edges.pop(0))
-        m = seg.mach(x, s)
-        s1 = rk4_step(seg.rates, x, s, x_next - x) if x_next > x else s
-    return s1, x, s, m
+        x, s = _refine(band, x, s, m, x_next, s1, m1, edges[0])
+        m = edges.pop(0)
+        band = seg._replace(rates=seg.bands[len(seg.bands) - 1 - len(edges)])
+        s1 = rk4_step(band.rates, x, s, x_next - x) if x_next > x else s
+    return s1, x, s, m, band
 
 
 def step_grid(stops, step: float) -> list[float]:
@@ -428,7 +457,7 @@ def _height_at(model: _Model, shot: Shot, elevation: float, x_target: float) -> 
     for k in range(n):
         if edges:
             x_next = x_target if k == n - 1 else x + h
-            s, _, _, m = _advance(seg, x, s, x_next, edges, m)
+            s, _, _, m, _ = _advance(seg, x, s, x_next, edges, m)
             m = seg.mach(x_next, s)
         else:
             s = rk4_step(rates, x, s, h)
@@ -685,8 +714,9 @@ def _solve(shot: Shot, stops: list[float], elevation: float, dense: bool, events
         rates, mach = seg.rates, seg.mach
         for x_next in nodes:
             s_prev, x_prev = s, x
-            if edges:  # the Mach events below refine within the last sub-step
-                s, x_sub, s_sub, m_sub = _advance(seg, x, s, x_next, edges, mach(x, s))
+            band = seg
+            if edges:  # the Mach events below refine within the last sub-step, in its band
+                s, x_sub, s_sub, m_sub, band = _advance(seg, x, s, x_next, edges, mach(x, s))
             else:
                 s, x_sub = rk4_step(rates, x, s, x_next - x), x
             x = x_next
@@ -709,9 +739,9 @@ def _solve(shot: Shot, stops: list[float], elevation: float, dense: bool, events
                 while thresholds and m_now <= thresholds[0][0]:
                     target, name = thresholds.pop(0)
                     if x_sub != x_prev and m_sub > target:
-                        xe, se = _refine(seg, x_sub, s_sub, m_sub, x, s, m_now, target)
+                        xe, se = _refine(band, x_sub, s_sub, m_sub, x, s, m_now, target)
                     else:
-                        xe, se = _refine(seg, x_prev, s_prev, m_prev, x, s, m_now, target)
+                        xe, se = _refine(band, x_prev, s_prev, m_prev, x, s, m_now, target)
                     t_dx_e = (
                         t_dx_prev + _t_dx_step(xe - x_prev, s_prev[0], s_prev[3], se[0], se[3]) if closed_form else 0.0
                     )
@@ -740,8 +770,9 @@ def time_to_mach(shot: Shot, target: float, elevation: float | None = None, limi
         seg = model.at(x)
         x_next = x + shot.step
         s_prev, x_prev = s, x
+        band = seg
         if edges:
-            s, x_prev, s_prev, m_prev = _advance(seg, x, s, x_next, edges, m_prev)
+            s, x_prev, s_prev, m_prev, band = _advance(seg, x, s, x_next, edges, m_prev)
         else:
             s = rk4_step(seg.rates, x, s, shot.step)
         x = x_next
@@ -749,7 +780,7 @@ def time_to_mach(shot: Shot, target: float, elevation: float | None = None, limi
             return None
         m_now = seg.mach(x, s)
         if m_now <= target:
-            xe, se = _refine(seg, x_prev, s_prev, m_prev, x, s, m_now, target)
+            xe, se = _refine(band, x_prev, s_prev, m_prev, x, s, m_now, target)
             return _row(shot, seg.mach, elevation, xe, se, kind=f"mach {target:g}")
         m_prev = m_now
     return None

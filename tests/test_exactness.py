@@ -1,0 +1,141 @@
+"""Physics to the last hundredth (issue 25): BC-band edges as exact step ends, inclined holds solved on the
+slant line, gravity by latitude, the drag held beyond its table. Each against a reference built here: an
+independent integration (scipy's solve_ivp in time, with events at the band edges) or the published formula."""
+
+import dataclasses
+import math
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+from coning import atmosphere as A
+from coning import batch as B
+from coning import drag
+from coning import trajectory as T
+from coning.constants import DENSITY_EXPONENT, G0, LAPSE
+from coning.units import FOOT, INCH, YARD
+from test_trajectory import reference_shot
+
+R1000 = 1000 * YARD
+
+# Sierra-style stepped BCs for the reference bullet (G7 0.223): a BC above each velocity, as form-factor
+# multipliers BC_ref/BC_band (drag.modulated); the bullet crosses every edge before 1000 yd (1049 ft/s).
+SIERRA = (
+    (0.0, 0.223 / 0.205),
+    (1400 * FOOT, 0.223 / 0.214),
+    (1800 * FOOT, 0.223 / 0.223),
+    (2200 * FOOT, 0.223 / 0.231),
+)
+
+
+def independent(shot: T.Shot, elevation: float, x_end: float, *, gravity: float = G0, look: float = 0.0):
+    """(drop m at ``x_end`` along the LOS, events) by solve_ivp (DOP853, rtol 1e-12) in time: calm air,
+    the ICAO lapse from the firing point, the band factor constant between events where the speed M a0
+    crosses an edge (each integration ends exactly there and the next starts with the new factor)."""
+    air = shot.air
+    rho0, a0, t0 = A.density(air), A.speed_of_sound(air), air.temperature
+    cd = drag.interpolator(shot.drag_mach, shot.drag_cd)
+    k = shot.area * shot.form_factor * rho0 / (2 * shot.mass)
+    sin_l, cos_l = math.sin(look), math.cos(look)
+    gx, gy = -gravity * sin_l, -gravity * cos_l
+    bands = sorted(shot.bc_bands)
+
+    def factor(speed):
+        f = bands[0][1] if bands else 1.0
+        for v, g in bands:
+            if speed > v:
+                f = g
+        return f
+
+    def ratio(x, y):
+        return 1.0 - LAPSE / t0 * (x * sin_l + y * cos_l)
+
+    def band_speed(s):
+        return math.hypot(s[2], s[3]) / math.sqrt(ratio(s[0], s[1]))
+
+    v0 = shot.muzzle_velocity
+    s = np.array([0.0, -shot.sight_height, v0 * math.cos(elevation), v0 * math.sin(elevation)])
+    f = factor(band_speed(s))
+    edges = [v for (v, g), (_, below) in zip(bands[1:], bands) if g != below]
+    crossed, t = [], 0.0
+    while True:
+
+        def rhs(_t, s, fixed=f):
+            r = ratio(s[0], s[1])
+            u = math.hypot(s[2], s[3])
+            kk = k * fixed * r**DENSITY_EXPONENT * cd(u / (a0 * math.sqrt(r))) * u
+            return [s[2], s[3], gx - kk * s[2], gy - kk * s[3]]
+
+        def at_end(_t, s):
+            return s[0] - x_end
+
+        at_end.terminal = True
+        below = [e for e in edges if e < band_speed(s) - 1e-9]
+        events = [at_end]
+        if below:
+            edge = max(below)
+
+            def at_edge(_t, s, edge=edge):
+                return band_speed(s) - edge
+
+            at_edge.terminal = True
+            events.append(at_edge)
+        sol = solve_ivp(rhs, (t, t + 10.0), s, method="DOP853", rtol=1e-12, atol=1e-12, events=events)
+        if sol.t_events[0].size:
+            return -sol.y_events[0][0][1], crossed
+        t, s = sol.t_events[1][0], sol.y_events[1][0]
+        crossed.append((edge, s[0]))
+        f = factor(edge - 1e-6)
+
+
+def banded(**kw) -> T.Shot:
+    return reference_shot(wind_speed=0.0, bc_bands=SIERRA, **kw)
+
+
+def test_independent_integration_is_the_point_mass_without_bands():
+    """The reference itself: one BC, it is coning's point mass within 0.01 in at 1000 yd (docs/conditions.md:
+    0.007 in at the 50 yd step, the kinks of the G7 table's linear segments inside the steps)."""
+    sh = reference_shot(wind_speed=0.0)
+    e = T.zero_elevation(sh)
+    ref, _ = independent(sh, e, R1000)
+    got = T.solve(sh, [R1000], e).rows[0].drop
+    assert abs(got - ref) < 0.01 * INCH, f"{(got - ref) / INCH:+.4f} in"
+
+
+def test_bc_band_edges_are_exact_step_ends():
+    """Sierra-style bands: within 0.05 in at 1000 yd of an integration that switches exactly at the edges
+    (issue 25: 50 yd RK4 steps over the edges were 0.76 in off)."""
+    sh = banded()
+    e = T.zero_elevation(sh)
+    ref, crossed = independent(sh, e, R1000)
+    assert len(crossed) == 3, crossed
+    got = T.solve(sh, [R1000], e).rows[0].drop
+    assert abs(got - ref) < 0.05 * INCH, f"single shot {(got - ref) / INCH:+.4f} in"
+    # The batch path (Monte Carlo, WEZ) crosses the edges the same way.
+    rows = B.solve(B.shots(sh, n=2), [R1000], elevation=np.full(2, e))
+    drop = float(np.asarray(rows.drop)[0, -1])
+    assert abs(drop - ref) < 0.05 * INCH, f"batch {(drop - ref) / INCH:+.4f} in"
+
+
+def test_bc_band_edges_with_a_coarse_step():
+    """The edges end the steps whatever the step: 100 yd steps agree as well as 50 yd ones."""
+    sh = banded(step=2 * T.DEFAULT_STEP)
+    e = T.zero_elevation(banded())
+    ref, _ = independent(sh, e, R1000)
+    got = T.solve(sh, [R1000], e).rows[0].drop
+    assert abs(got - ref) < 0.05 * INCH, f"{(got - ref) / INCH:+.4f} in"
+
+
+def test_bc_band_zero_crosses_an_edge():
+    """A zero range beyond an edge: the zero's flight ends its steps at the edge too (the zero puts the
+    independent integration on the sight line within 0.01 in)."""
+    sh = banded(zero_range=300 * YARD)
+    e = T.zero_elevation(sh)
+    drop, crossed = independent(sh, e, 300 * YARD)
+    assert crossed, "the zero's flight should cross the 2200 ft/s edge"
+    assert abs(drop) < 0.01 * INCH, f"{drop / INCH:+.4f} in at the zero"
+
+
+def test_equal_bands_have_no_edges():
+    assert T.band_edges(((0.0, 1.0), (500.0, 1.0)), 340.0) == ()
+    assert dataclasses.replace(banded()).bc_bands == SIERRA
