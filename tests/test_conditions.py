@@ -722,7 +722,7 @@ def test_look_angle_rows_and_the_rifleman_rule():
         t = table.build(
             load(setter(table__look_angle=f"{angle} deg")), ranges=[1000 * YARD], jump=False, spin_drift=False
         )
-        slant, by_rule, hold = t.rifleman_rule
+        slant, by_rule, hold, _ = t.rifleman_rule
         assert slant == t.rows[0].range == pytest.approx(1000 * YARD)
         assert hold == pytest.approx(t.rows[0].elevation, abs=1e-12)
         assert low <= 1 - by_rule / hold <= high, f"{angle}°: the rule holds {1 - by_rule / hold:.1%} less"

@@ -6,14 +6,17 @@ import dataclasses
 import math
 
 import numpy as np
+import pytest
 from scipy.integrate import solve_ivp
 
 from coning import atmosphere as A
 from coning import batch as B
-from coning import drag
+from coning import drag, table
+from coning import solution as S
 from coning import trajectory as T
 from coning.constants import DENSITY_EXPONENT, G0, LAPSE
 from coning.units import FOOT, INCH, YARD
+from test_conditions import load, setter
 from test_trajectory import reference_shot
 
 R1000 = 1000 * YARD
@@ -139,3 +142,43 @@ def test_bc_band_zero_crosses_an_edge():
 def test_equal_bands_have_no_edges():
     assert T.band_edges(((0.0, 1.0), (500.0, 1.0)), 340.0) == ()
     assert dataclasses.replace(banded()).bc_bands == SIERRA
+
+
+# --- inclined fire: the hold solved on the slant line ---------------------------------------------
+
+
+def sloped_table(angle: float, ranges):
+    p = load(setter(table__look_angle=f"{angle} deg", wind__speed="0 mph"))
+    return p, table.build(p, ranges=ranges, jump=False, spin_drift=False)
+
+
+@pytest.mark.parametrize("angle", [30, -30])
+def test_solved_hold_lands_on_the_target(angle):
+    """±30° look angle: the table's hold, flown by the independent integration at the slant range along the
+    sight line, puts the bullet within 0.1 in of the target at 500 and 1000 yd (issue 25: atan(drop/R) was
+    0.24 MOA, 2.5 in, off at 1000 yd)."""
+    p, t = sloped_table(angle, [500 * YARD, 1000 * YARD])
+    sh = S.shot(p)
+    for row in t.rows:
+        bore = t.elevation + row.elevation * table.sight_scale(p)
+        miss, _ = independent(sh, bore, row.range, gravity=sh.gravity, look=sh.look_angle)
+        assert abs(miss) < 0.1 * INCH, f"{angle}° {row.range / YARD:.0f} yd: {miss / INCH:+.3f} in"
+        # the straight-line hold atan(drop/R) of the rows is measurably off on the slant line
+        naive, _ = independent(sh, t.elevation + math.atan2(row.drop, row.range), row.range, look=sh.look_angle)
+        if row.range > 900 * YARD:
+            assert abs(naive) > 1 * INCH, f"{angle}°: atan(drop/R) misses by only {naive / INCH:+.3f} in"
+
+
+def test_inclined_rules_are_comparisons():
+    """The rifleman's rule and the cosine rule ride beside the solved hold, never instead of it; the
+    rifleman's rule holds less than the solved hold at ±30° (by ~10 %), the cosine rule within 5 %, and on
+    a level LOS there are no comparisons."""
+    for angle in (30, -30):
+        _, t = sloped_table(angle, [1000 * YARD])
+        slant, by_rule, solved, by_cosine = t.rifleman_rule
+        row = t.rows[0]
+        assert solved == pytest.approx(row.elevation, abs=1e-12)
+        assert row.elevation_rifleman == by_rule and row.elevation_cosine == by_cosine
+        assert by_rule < solved and abs(by_cosine / solved - 1) < 0.05
+    _, flat = sloped_table(0, [1000 * YARD])
+    assert flat.rifleman_rule is None and flat.rows[0].elevation_rifleman is None

@@ -408,6 +408,8 @@ def range_table(rt, out: Out) -> tuple[Tabular, dict]:
             "elevation_solved_moa": clean(moa(rt.rifleman_rule[2]), 4),
             "elevation_solved_mil": clean(mil(rt.rifleman_rule[2]), 4),
             "cosine_rule_moa": clean(moa(rt.rifleman_rule[3]), 4),
+            "rifleman_rule_mil": clean(mil(rt.rifleman_rule[1]), 4),
+            "cosine_rule_mil": clean(mil(rt.rifleman_rule[3]), 4),
         },
         "events": [
             {
