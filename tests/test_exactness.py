@@ -182,3 +182,57 @@ def test_inclined_rules_are_comparisons():
         assert by_rule < solved and abs(by_cosine / solved - 1) < 0.05
     _, flat = sloped_table(0, [1000 * YARD])
     assert flat.rifleman_rule is None and flat.rows[0].elevation_rifleman is None
+
+
+# --- gravity by latitude ---------------------------------------------------------------------------
+
+
+def somigliana_reference(lat_deg: float) -> float:
+    """Somigliana's closed form from the WGS-84 defining parameters (NIMA TR8350.2 Eq 4-1, Table 3.4),
+    computed here from a and f: e² = f (2 - f), b = a (1 - f), k = b γp/(a γe) - 1."""
+    a, f = 6378137.0, 1 / 298.257223563
+    ge, gp = 9.7803253359, 9.8321849378
+    e2, b = f * (2 - f), a * (1 - f)
+    k = b * gp / (a * ge) - 1
+    s2 = math.sin(math.radians(lat_deg)) ** 2
+    return ge * (1 + k * s2) / math.sqrt(1 - e2 * s2)
+
+
+@pytest.mark.parametrize("lat, expected", [(0, 9.7803253359), (45, 9.8061978), (90, 9.8321849378)])
+def test_somigliana_at_the_equator_45_and_the_pole(lat, expected):
+    from coning import gravity as Gr
+
+    got = Gr.somigliana(math.radians(lat))
+    assert got == pytest.approx(somigliana_reference(lat), abs=1e-4)
+    assert got == pytest.approx(expected, abs=1e-6)
+
+
+def test_free_air_correction():
+    """TR8350.2 Eq 4-3: about -3.086e-6 m/s² per metre at 45° (the free-air gradient)."""
+    from coning import gravity as Gr
+
+    lat = math.radians(45)
+    per_m = (Gr.normal_gravity(lat, 1000.0) - Gr.normal_gravity(lat, 0.0)) / 1000.0
+    assert per_m == pytest.approx(-3.086e-6, rel=2e-3)
+    assert Gr.site_gravity(None, 1000.0)[0] == G0 and "standard gravity" in Gr.site_gravity(None)[1]
+
+
+def test_the_come_up_scales_with_gravity():
+    """The 1000 yd come-up changes by the expected amount between the equator, no latitude (standard
+    gravity) and the pole. Small angles, a drag that does not depend on g: drop(x) = h + g F(x) - e x with
+    the bore angle e = (h + g F(z))/z, so the come-up drop(R)/R = g (F(R)/R - F(z)/z) + h (1/R - 1/z): its
+    gravity part scales with g and its sight-height part does not. For the M118LR, ∓0.033 mil (the issue's
+    number) of 12.0 mil."""
+    p0 = load()
+    std = table.build(p0, ranges=[R1000], jump=False, spin_drift=False).rows[0].elevation
+    h, z = p0.rifle.sight_height, p0.rifle.zero_range
+    sight_part = h * (1 / R1000 - 1 / z)
+    for lat, mil in ((0, -0.0332), (90, +0.0321)):
+        p = load(setter(site__latitude=lat))
+        g = S.shot(p).gravity
+        assert g == pytest.approx(somigliana_reference(lat), abs=1e-4)
+        got = table.build(p, ranges=[R1000], jump=False, spin_drift=False).rows[0].elevation
+        expected = (std - sight_part) * (g / G0 - 1)
+        assert (got - std) == pytest.approx(expected, rel=0.01), f"{lat}°: {(got - std) * 1e3:+.4f} mil"
+        assert (got - std) * 1e3 == pytest.approx(mil, abs=0.001)
+    assert S.shot(p0).gravity == G0

@@ -35,4 +35,4 @@ def site_gravity(latitude: float | None, height: float = 0.0) -> tuple[float, st
     if latitude is None:
         return G0, "standard gravity 9.80665 m/s² (no latitude given)"
     g = normal_gravity(latitude, height)
-    return g, f"WGS-84 normal gravity {g:.5f} m/s² at the latitude and station altitude"
+    return g, f"WGS-84 normal gravity {g:.5f} m/s² at the latitude and station altitude (Somigliana, free air)"

@@ -9,6 +9,7 @@ from __future__ import annotations
 import math
 
 from .. import units as U
+from ..gravity import site_gravity
 from ..jump import ESTABLISHMENT_DISTANCE
 from .render import CORE, LABEL, Column, Tabular, clean, fixed, json_rows
 
@@ -79,6 +80,8 @@ def conditions(profile, out: Out) -> dict:
         "latitude_deg": _degrees(profile.site.latitude),
         "azimuth_deg": _degrees(profile.site.azimuth),
         "cant_deg": _degrees(profile.shot.cant),
+        "gravity_mps2": clean(site_gravity(profile.site.latitude, profile.air.altitude)[0], 6),
+        "gravity": site_gravity(profile.site.latitude, profile.air.altitude)[1],
         "wind_zones": [
             {
                 out.key("range", "start"): clean(out("range", zone.start), 3),
@@ -150,6 +153,10 @@ def condition_lines(rt, out: Out) -> list[str]:
                 f"closed form) at {at_last}, in windage; measured from the sight line, not referenced to "
                 "the zero"
             )
+    if site.latitude is not None:
+        lines.append(
+            f"gravity: {site_gravity(site.latitude, p.air.altitude)[1]}; standard gravity 9.80665 m/s² without a latitude"
+        )
     if p.shot.cant and last is not None:
         side = "clockwise" if p.shot.cant > 0 else "counter-clockwise"
         lines.append(
