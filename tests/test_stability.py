@@ -127,3 +127,42 @@ def test_sg_grows_with_spin_and_falls_with_density(spin, rho, k):
 def test_unstable_is_an_error(paper):
     with pytest.raises(ConingError, match="unstable"):
         solution.stability(paper, sg=0.9)
+
+
+# --- dynamic stability along the flight (issue 25) ------------------------------------------------
+
+
+def test_the_papers_bullet_is_dynamically_unstable_along_the_flight():
+    """MEB ch. 10 with McCoy's table: T < 0 from the muzzle (kx⁻² CMpα -3.0 against CLα 2.85 at Mach 2.5),
+    Sd ≈ -0.03 there and negative all the way to the transonic range; the slow mode grows about ×1300 by
+    Mach 1.2 (issue 25's audit), here by the trapezoid of λ_slow over the flight."""
+    p = profile.load("paper-308-168")
+    rows = solution.dynamic_along(p, [r * YARD for r in (100, 400, 800, 900)])
+    assert rows and all(not r.stable and r.sd < 0 for r in rows)
+    assert all(r.slow_rate > 0 and r.fast_rate < 0 for r in rows)
+    at_800 = rows[2]
+    assert at_800.mach == pytest.approx(1.2, abs=0.02)
+    assert 700 < at_800.growth < 2000, f"×{at_800.growth:.0f} by Mach {at_800.mach:.2f}"
+    assert [r.growth for r in rows] == sorted(r.growth for r in rows)
+
+
+def test_the_m118lr_is_not_flagged():
+    """Without the pitch damping and the Magnus moment linear theory cannot tell: no rows, no warning."""
+    from coning import table
+
+    p = profile.load("m118lr-175")
+    assert not solution.dynamic_along(p, p.table.ranges)
+    rt = table.build(p)
+    assert rt.dynamic == () and not any("dynamically unstable" in n for n in rt.notes)
+
+
+def test_the_warning_in_table_card_drift_and_stability(capsys):
+    from coning import cli
+
+    for args in (["table"], ["card"], ["drift"], ["stability"], ["stability", "--at", "800yd"]):
+        assert cli.main([*args, "paper-308-168"]) == 0
+        text = " ".join(capsys.readouterr().out.split())
+        assert "WARNING dynamically unstable from" in text, args
+        assert "Magnus moment" in text, args
+    assert cli.main(["stability", "m118lr-175"]) == 0
+    assert "WARNING dynamically unstable" not in capsys.readouterr().out

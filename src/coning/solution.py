@@ -233,14 +233,18 @@ class DynamicRow:
 
 def dynamic_along(profile: Profile, ranges) -> tuple[DynamicRow, ...] | None:
     """Sd and the fast and slow modes' growth rates at each of ``ranges`` along the calm flight, the spin
-    decayed, with the slow mode's growth factor from the muzzle (the trapezoid over the rows, so the rows
-    should be dense enough: a table's are). None when the aerodynamics lack the pitch damping or the Magnus
+    decayed, with the slow mode's growth factor from the muzzle, exp(∫ λ_slow dt) (the trapezoid over the
+    rows and a 25 yd grid between them). None when the aerodynamics lack the pitch damping or the Magnus
     moment (CMq+CMα̇, CMpα) that linear theory needs, or the bullet is gyroscopically unstable somewhere."""
+    wanted = {float(r) for r in ranges}
+    if not wanted:
+        return ()
+    last = max(wanted)
+    grid = {k * GROWTH_STEP for k in range(int(last / GROWTH_STEP) + 1)}
     try:
         mdl = model(profile)
-        stops = sorted({float(r) for r in ranges} | {0.0})
         out, growth, prev = [], 0.0, None
-        for row, here in _conditions_along(profile, mdl, stops):
+        for row, here in _conditions_along(profile, mdl, sorted(wanted | grid | {0.0})):
             st = _stab.analyse(mdl, **here)
             d = st.dynamic
             if d is None:
@@ -248,12 +252,18 @@ def dynamic_along(profile: Profile, ranges) -> tuple[DynamicRow, ...] | None:
             if prev is not None:
                 growth += 0.5 * (prev[1] + d.lambda_slow) * (row.time - prev[0])
             prev = (row.time, d.lambda_slow)
-            out.append(
-                DynamicRow(row.range, row.mach, st.sg, d.sd, d.lambda_fast, d.lambda_slow, d.stable, math.exp(growth))
-            )
+            if row.range in wanted:
+                out.append(
+                    DynamicRow(
+                        row.range, row.mach, st.sg, d.sd, d.lambda_fast, d.lambda_slow, d.stable, math.exp(growth)
+                    )
+                )
     except (UnstableError, AeroInputError, RangeNotReached):
         return None
     return tuple(out)
+
+
+GROWTH_STEP = 25 * YARD  # m: the grid the slow mode's growth is integrated on between the rows
 
 
 # --- crosswind jump -------------------------------------------------------------------------

@@ -224,7 +224,8 @@ def register(app, profile_app) -> None:
         chosen = scf_choice if scf_choice is not None else prof.methods.scf
         dr = solution.drift(prof, ranges, sg=sg, scf=chosen if chosen is not None else "mpm")
         methods = list(VIEW_DRIFT_ORDER) if method == "all" else [solution.drift_method_name(method)]
-        tabs, doc = views.drift(dr, prof, out, methods)
+        dynamic = solution.dynamic_along(prof, ranges) or ()
+        tabs, doc = views.drift(dr, prof, out, methods, dynamic)
         emit(tabs, fmt, doc, columns)
 
     # --- profiles ---------------------------------------------------------------------------------

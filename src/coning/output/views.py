@@ -429,7 +429,7 @@ def range_table(rt, out: Out) -> tuple[Tabular, dict]:
             for e in rt.events
         ],
         "rows": json_rows(tab),
-        "notes": list(rt.notes),
+        "notes": list(rt.notes) + [w for w in [dynamic_warning(getattr(rt, "dynamic", ()), out)] if w],
     }
     if p.truing is not None:
         from .truing_view import summary_doc
@@ -919,10 +919,11 @@ DRIFT_LABELS = {"mpm": "MPM", "scf": "ScF", "paper": "paper", "litz": "Litz"}
 DRIFT_KEYS = {"mpm": "spin_drift_mpm", "scf": "spin_drift", "paper": "spin_drift_paper", "litz": "spin_drift_litz"}
 
 
-def drift(dr, profile, out: Out, methods: list[str]) -> tuple[list[Tabular], dict]:
+def drift(dr, profile, out: Out, methods: list[str], dynamic=()) -> tuple[list[Tabular], dict]:
     """``coning drift``: each method's drift from the bore line (``spin_drift_*``), the paper's Eq 47 ratio
     along the MPM flight (``scf_local``) and the yaws of repose. ``spin_drift_coning`` repeats
-    ``spin_drift_paper`` under the method's old name."""
+    ``spin_drift_paper`` under the method's old name. ``dynamic``: ``solution.dynamic_along`` at the rows,
+    for the warning of a dynamically unstable flight (the drifts all assume a damped yaw)."""
     d_unit = out.unit("drop")
     dial = dial_unit(profile, out)
     cols = [
@@ -993,6 +994,9 @@ def drift(dr, profile, out: Out, methods: list[str]) -> tuple[list[Tabular], dic
     ]
     if dr.drag_note:
         foot.append(dr.drag_note)
+    warning = dynamic_warning(dynamic or (), out)
+    if warning:
+        foot.append(warning)
     tabs = [Tabular(title=f"Spin drift: {profile.bullet.name}", columns=cols, rows=rows, footer=foot)]
     if fp:
         items = [
@@ -1054,6 +1058,7 @@ def drift(dr, profile, out: Out, methods: list[str]) -> tuple[list[Tabular], dic
         "coning_note": dr.coning_note,
         "sg": clean(dr.sg, 4),
         "sources": {**dr.coefficient_sources, **dr.sources},
+        "dynamic_warning": warning or None,
         "rows": [{k: clean(v, 5) if isinstance(v, float) else v for k, v in r.items()} for r in rows],
     }
     return tabs, doc
