@@ -236,3 +236,29 @@ def test_the_come_up_scales_with_gravity():
         assert (got - std) == pytest.approx(expected, rel=0.01), f"{lat}°: {(got - std) * 1e3:+.4f} mil"
         assert (got - std) * 1e3 == pytest.approx(mil, abs=0.001)
     assert S.shot(p0).gravity == G0
+
+
+# --- the drag held beyond its table; humidity at altitude -----------------------------------------
+
+
+def test_drag_held_beyond_mach_5_is_said():
+    """G7 is tabulated to Mach 5: a flight faster than that holds CD there, and the table says so (no error);
+    within Mach 0 to 5 nothing is said."""
+    fast = table.build(load(setter(rifle__muzzle_velocity="6000 ft/s")), ranges=[100 * YARD])
+    assert any("tabulated for Mach 0 to 5" in n and "held" in n for n in fast.notes), fast.notes
+    plain = table.build(load(), ranges=[100 * YARD])
+    assert not any("tabulated for Mach" in n for n in plain.notes)
+
+
+def test_humidity_is_the_moist_gas_law_at_altitude():
+    """ρ = (p/(R T))(1 - 0.378 e/p) with the station pressure (McCoy's 29.92 inHg is sea level's): at
+    5000 ft the humidity lowers the density by 0.378 e/p, 17 % more than 0.378 e/29.92 inHg would."""
+    from coning.constants import R_AIR
+
+    std = A.icao(5000 * FOOT)
+    wet = dataclasses.replace(std, humidity=1.0)
+    e = A.saturation_vapour_pressure(std.temperature)
+    assert A.density(wet) == pytest.approx(std.pressure / (R_AIR * std.temperature) * (1 - 0.378 * e / std.pressure))
+    sea = A.Air(temperature=288.15, pressure=101325.0, humidity=0.5)
+    mccoy = 1 - 0.00378 * 50 * A.saturation_vapour_pressure(288.15) / 101325.0
+    assert A.density(sea) == pytest.approx(101325.0 / (R_AIR * 288.15) * mccoy, rel=1e-12)

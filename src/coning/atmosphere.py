@@ -59,20 +59,23 @@ def saturation_vapour_pressure(temperature: float) -> float:
 
 
 def _vapour_fraction(air: Air) -> float:
-    """RH% * e_s / 29.92 inHg of McCoy's humidity corrections, as a fraction of P0 (MEB pp. 167-169)."""
-    return air.humidity * saturation_vapour_pressure(air.temperature) / P0
+    """e/p, the vapour pressure e = RH e_s as a fraction of the station pressure p: McCoy's
+    ``RH% e_s/29.92 inHg`` (MEB pp. 167-169) with the station's pressure for his sea-level 29.92, so the
+    humidity factors are the gas law's for moist air, ρ = (p/(R T))(1 - 0.378 e/p), at any altitude
+    (issue 25; at 29.92 inHg they are McCoy's exactly)."""
+    return air.humidity * saturation_vapour_pressure(air.temperature) / air.pressure
 
 
 def density(air: Air) -> float:
-    """Air density in kg/m^3: dry-air gas law at the station, times McCoy's humidity factor
-    ``1 - 0.00378 RH% e_s/29.92`` (docs/physics.md §1)."""
+    """Air density in kg/m^3: dry-air gas law at the station, times the humidity factor
+    ``1 - 0.378 e/p`` (McCoy's ``1 - 0.00378 RH% e_s/29.92`` at sea-level pressure; docs/physics.md §1)."""
     dry = air.pressure / (R_AIR * air.temperature)
     return dry * (1.0 - 0.378 * _vapour_fraction(air))
 
 
 def speed_of_sound(air: Air) -> float:
-    """Speed of sound in m/s: sqrt(gamma R T) (= 49.0223 sqrt(T degR) ft/s), times McCoy's
-    humidity factor ``1 + 0.0014 RH% e_s/29.92`` (docs/physics.md §1)."""
+    """Speed of sound in m/s: sqrt(gamma R T) (= 49.0223 sqrt(T degR) ft/s), times the humidity factor
+    ``1 + 0.14 e/p`` (McCoy's ``1 + 0.0014 RH% e_s/29.92`` at sea-level pressure; docs/physics.md §1)."""
     return math.sqrt(GAMMA * R_AIR * air.temperature) * (1.0 + 0.14 * _vapour_fraction(air))
 
 
@@ -83,7 +86,7 @@ def density_ratio(air: Air) -> float:
 
 def asm_density() -> float:
     """Density of the Army Standard Metro atmosphere (59 degF, 29.53 inHg, 78 % RH), kg/m^3, by ``density``:
-    1.20298 kg/m^3, 0.036 % below its tabulated 0.0751265 lb/ft^3 (``constants.ASM_DENSITY_TABULATED``)."""
+    1.20290 kg/m^3, 0.042 % below its tabulated 0.0751265 lb/ft^3 (``constants.ASM_DENSITY_TABULATED``)."""
     return density(Air(temperature=ASM_TEMPERATURE, pressure=ASM_PRESSURE, humidity=ASM_HUMIDITY))
 
 

@@ -96,10 +96,21 @@ def drag_coverage(profile: Profile, low: float, high: float, what: str = "this s
     Between its points the table is a broken line (docs/physics.md §2); beyond its ends nothing is known,
     so a flight outside it is an input error naming both ranges, unless the profile asks for the end
     values to be held (``[bullet.drag_table] extrapolate = "hold"``): then the returned note says so.
-    None when the table covers the flight (or the drag is a standard function)."""
+    A standard function (G1, G7, ...) is tabulated for Mach 0 to 5 and held at its ends beyond (issue 25):
+    a flight outside that is no error, but the returned note says where the drag is held.
+    None when the table or function covers the flight."""
     b = profile.bullet
     if b.drag_model != "CUSTOM" or b.drag_table is None:
-        return None
+        if b.drag_model not in _drag.STANDARD_MODELS:
+            return None
+        machs = _drag.standard_table(b.drag_model)[0]
+        first, last = machs[0], machs[-1]
+        if first - COVERAGE_SLACK <= low and high <= last + COVERAGE_SLACK:
+            return None
+        return (
+            f"the {b.drag_model} drag function is tabulated for Mach {first:g} to {last:g}; {what} needs Mach "
+            f"{low:.2f} to {high:.2f}: its end value is held beyond it, so the drag there is a guess"
+        )
     first, last = b.drag_table[0][0], b.drag_table[0][-1]
     if first - COVERAGE_SLACK <= low and high <= last + COVERAGE_SLACK:
         return None
