@@ -66,6 +66,7 @@ def conditions(profile, out: Out) -> dict:
     """The shooting conditions of a profile: the air and wind, the muzzle velocity and why, the site, the
     cant, the wind zones and the zero conditions (null when the rifle is zeroed in the current ones)."""
     wind, mv, z = profile.wind, profile.conditions, profile.zero
+    fi = profile.field_inputs
     doc = {
         **_air_doc(profile.air, out),
         out.key("wind", "wind_speed"): clean(out("wind", wind.speed), 3),
@@ -80,6 +81,13 @@ def conditions(profile, out: Out) -> dict:
         "latitude_deg": _degrees(profile.site.latitude),
         "azimuth_deg": _degrees(profile.site.azimuth),
         "cant_deg": _degrees(profile.shot.cant),
+        out.key("altitude", "density_altitude"): None
+        if fi.density_altitude is None
+        else clean(out("altitude", fi.density_altitude), 1),
+        out.key("pressure", "altimeter_setting"): None
+        if fi.altimeter_setting is None
+        else clean(out("pressure", fi.altimeter_setting), 3),
+        "wind_from_true_deg": None if fi.wind_bearing is None else clean(math.degrees(fi.wind_bearing) % 360, 2),
         "gravity_mps2": clean(site_gravity(profile.site.latitude, profile.air.altitude)[0], 6),
         "gravity": site_gravity(profile.site.latitude, profile.air.altitude)[1],
         "wind_zones": [
@@ -230,9 +238,19 @@ def conditions_text(profile, out: Out) -> str:
     wind = f"wind {wind}" if profile.wind.speed else wind
     if profile.wind.zones:
         wind += f" before {len(profile.wind.zones)} wind zone{'s' if len(profile.wind.zones) > 1 else ''}"
+    fi = profile.field_inputs
+    given = ""  # what the instrument read, echoed beside the station air it gave (issue 25)
+    if fi.density_altitude is not None:
+        given += f" (from density altitude {out('altitude', fi.density_altitude):.0f} {out.unit('altitude')})"
+    if fi.altimeter_setting is not None:
+        given += (
+            f" (station, from altimeter setting {out('pressure', fi.altimeter_setting):.2f} {out.unit('pressure')})"
+        )
+    if fi.wind_bearing is not None:
+        wind += f" (from {math.degrees(fi.wind_bearing) % 360:.0f}° true, firing at {math.degrees(profile.site.azimuth):.0f}°)"
     return (
-        f"{t:.1f} {out.unit('temperature')}, {p:.2f} {out.unit('pressure')}, {air.humidity * 100:.0f} % RH, "
-        f"altitude {out('altitude', air.altitude):.0f} {out.unit('altitude')}; {wind}"
+        f"{t:.1f} {out.unit('temperature')}, {p:.2f} {out.unit('pressure')}{given}, {air.humidity * 100:.0f} % "
+        f"RH, altitude {out('altitude', air.altitude):.0f} {out.unit('altitude')}; {wind}"
     )
 
 

@@ -1,0 +1,71 @@
+"""``coning true wind``'s view: the crosswind that explains a miss (``wind_truing.WindTruing``), SI -> the
+user's units, as a ``render.Tabular`` and a JSON document."""
+
+from __future__ import annotations
+
+import math
+
+from .. import units as U
+from .render import LABEL, Column, Tabular, clean
+from .views import clock_text, conditions, conditions_text, mil, moa, wind_reading
+
+
+def _cross_text(cross: float, out) -> str:
+    if abs(cross) < 0.005:
+        return "no crosswind"
+    side = "from the left" if cross > 0 else "from the right"
+    return f"{out('wind', abs(cross)):.1f} {out.unit('wind')} {side}"
+
+
+def true_wind(res, prof, out, impact_given: str) -> tuple[Tabular, dict]:
+    wu, du = out.unit("wind"), out.unit("drop")
+    rng = f"{out('range', res.range):.0f} {out.unit('range')}"
+    miss = res.range * math.tan(res.impact)
+    side = "right" if res.impact > 0 else "left"
+    cols = [
+        Column("quantity", "quantity", None, "left", priority=LABEL),
+        Column("value", "value", None, "left", priority=LABEL, wrap=True),
+    ]
+    rows = [
+        {
+            "quantity": "miss",
+            "value": f"{impact_given} ({mil(abs(res.impact)):.2f} mil, {moa(abs(res.impact)):.2f} "
+            f"MOA, {out('drop', abs(miss)):.2f} {du} {side}) at {rng}",
+        },
+        {"quantity": "profile's crosswind", "value": _cross_text(res.profile_crosswind, out)},
+        {"quantity": "crosswind that explains it", "value": _cross_text(res.crosswind, out)},
+        {"quantity": "the wind", "value": wind_reading(res.speed, res.direction, out)},
+        {"quantity": "per mil of miss", "value": f"{out('wind', abs(res.per_mil)):.2f} {wu} of crosswind at {rng}"},
+    ]
+    sub = [conditions_text(prof, out)]
+    foot = [f"warning: {w}" for w in res.warnings]
+    foot += [
+        "printed for this shot, not written into the profile: fly it with "
+        f"--wind {out('wind', res.speed):.1f} --wind-from {math.degrees(res.direction) % 360:.0f}deg "
+        f"({clock_text(res.direction)}), the profile's head or tail component kept",
+        "an estimate: it takes the whole horizontal miss as wind, and one shot carries the rifle's dispersion; "
+        f"each 0.1 mil of the miss is {out('wind', abs(res.per_mil) * 0.1):.2f} {wu} of crosswind here, so a "
+        "group's horizontal SD in mil times that is the wind's",
+    ]
+    tab = Tabular(title=f"Truing the wind: {prof.name}", columns=cols, rows=rows, subtitle=sub, footer=foot)
+    doc = {
+        "profile": prof.name,
+        "units": out.system,
+        "conditions": conditions(prof, out),
+        out.key("range", "range"): clean(out("range", res.range), 3),
+        "impact_given": impact_given,
+        "impact_mil": clean(mil(res.impact), 4),
+        "impact_moa": clean(moa(res.impact), 4),
+        out.key("drop", "impact"): clean(out("drop", miss), 3),
+        out.key("drop", "windage"): clean(out("drop", res.windage), 3),
+        out.key("wind", "profile_crosswind"): clean(out("wind", res.profile_crosswind), 3),
+        out.key("wind", "crosswind"): clean(out("wind", res.crosswind), 3),
+        out.key("wind", "head_wind"): clean(out("wind", res.head), 3),
+        out.key("wind", "wind_speed"): clean(out("wind", res.speed), 3),
+        "wind_from_clock": clean(U.clock_of(res.direction), 3),
+        "wind_from_deg": clean(math.degrees(res.direction) % 360, 2),
+        out.key("wind", "crosswind_per_mil"): clean(out("wind", abs(res.per_mil)), 4),
+        "written": False,
+        "warnings": list(res.warnings),
+    }
+    return tab, doc
