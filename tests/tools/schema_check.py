@@ -267,6 +267,27 @@ def samples(scratch: Path) -> list[list[str]]:
                 *u,
             ],
             ["true", "sight", "6.5cm-140-eldm", "--dialed", "10mil", "--moved", "35.28in", "--at", "100yd", *u],
+            # field inputs and the wind truing (issue 25, docs/conditions.md)
+            [
+                "table",
+                "m118lr-175",
+                "--density-altitude",
+                "5000ft",
+                "--wind",
+                "10",
+                "--wind-from",
+                "250deg",
+                "--wind-ref",
+                "compass",
+                "--azimuth",
+                "340",
+                "--latitude",
+                "40",
+                *u,
+            ],
+            ["table", "m118lr-175", "--pressure", "30.10inHg", "--pressure-ref", "sea-level", "--altitude", "5000ft", *u],
+            ["true", "wind", "m118lr-175", "--at", "800yd", "--impact", "0.3mil-right", *u],
+            ["true", "wind", "--wind-zone", "300yd:15mph@3oclock", "--at", "800yd", "--impact", "2moa-left", *u],
         ]
     runs += [
         [
