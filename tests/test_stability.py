@@ -138,9 +138,11 @@ def test_the_papers_bullet_is_dynamically_unstable_along_the_flight():
     Mach 1.2 (issue 25's audit), here by the trapezoid of λ_slow over the flight."""
     p = profile.load("paper-308-168")
     rows = solution.dynamic_along(p, [r * YARD for r in (100, 400, 800, 900)])
-    assert rows and all(not r.stable and r.sd < 0 for r in rows)
+    assert [round(r.range / YARD) for r in rows] == [0, 100, 400, 800, 900]  # the muzzle always
+    assert rows[0].sd == pytest.approx(-0.03, abs=0.005) and rows[0].growth == 1.0
+    assert all(not r.stable and r.sd < 0 for r in rows)
     assert all(r.slow_rate > 0 and r.fast_rate < 0 for r in rows)
-    at_800 = rows[2]
+    at_800 = rows[3]
     assert at_800.mach == pytest.approx(1.2, abs=0.02)
     assert 700 < at_800.growth < 2000, f"×{at_800.growth:.0f} by Mach {at_800.mach:.2f}"
     assert [r.growth for r in rows] == sorted(r.growth for r in rows)

@@ -243,13 +243,11 @@ class DynamicRow:
 
 
 def dynamic_along(profile: Profile, ranges) -> tuple[DynamicRow, ...] | None:
-    """Sd and the fast and slow modes' growth rates at each of ``ranges`` along the calm flight, the spin
-    decayed, with the slow mode's growth factor from the muzzle, exp(∫ λ_slow dt) (the trapezoid over the
+    """Sd and the fast and slow modes' growth rates at the muzzle and each of ``ranges`` along the calm
+    flight, the spin decayed, with the slow mode's growth factor from the muzzle, exp(∫ λ_slow dt) (the trapezoid over the
     rows and a 25 yd grid between them). None when the aerodynamics lack the pitch damping or the Magnus
     moment (CMq+CMα̇, CMpα) that linear theory needs, or the bullet is gyroscopically unstable somewhere."""
-    wanted = {float(r) for r in ranges}
-    if not wanted:
-        return ()
+    wanted = {float(r) for r in ranges} | {0.0}  # the muzzle always: where an unstable flight starts
     last = max(wanted)
     grid = {k * GROWTH_STEP for k in range(int(last / GROWTH_STEP) + 1)}
     try:

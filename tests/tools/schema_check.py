@@ -285,7 +285,17 @@ def samples(scratch: Path) -> list[list[str]]:
                 "40",
                 *u,
             ],
-            ["table", "m118lr-175", "--pressure", "30.10inHg", "--pressure-ref", "sea-level", "--altitude", "5000ft", *u],
+            [
+                "table",
+                "m118lr-175",
+                "--pressure",
+                "30.10inHg",
+                "--pressure-ref",
+                "sea-level",
+                "--altitude",
+                "5000ft",
+                *u,
+            ],
             ["true", "wind", "m118lr-175", "--at", "800yd", "--impact", "0.3mil-right", *u],
             ["true", "wind", "--wind-zone", "300yd:15mph@3oclock", "--at", "800yd", "--impact", "2moa-left", *u],
         ]

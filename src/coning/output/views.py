@@ -220,8 +220,9 @@ def dynamic_warning(rows, out: Out) -> str:
     if not bad:
         return ""
     first, last = bad[0], rows[-1]
+    where = "the muzzle" if first.range == 0 else f"{out('range', first.range):.0f} {out.unit('range')}"
     return (
-        f"WARNING dynamically unstable from {out('range', first.range):.0f} {out.unit('range')} "
+        f"WARNING dynamically unstable from {where} "
         f"(Sd {first.sd:.3f}, Sg {first.sg:.2f}; stable needs 1/Sg < Sd (2 - Sd)): by linear theory the "
         f"slow mode grows at {first.slow_rate:+.2f}/s there and ×{last.growth:.3g} by "
         f"{out('range', last.range):.0f} {out.unit('range')}, so a yaw from the muzzle grows instead of "
