@@ -30,6 +30,9 @@ TEXTS = {
     "site.azimuth": ["90", "1.5 rad"],
     "rifle.powder_temperature": ["40", "5 degC", "hot"],
     "shot.cant": ["5", "2 deg", "90"],
+    "atmosphere.density_altitude": ["5000", "1500 m", "high"],
+    "atmosphere.pressure_reference": ["sea-level", "station", "qnh"],
+    "wind.reference": ["relative", "compass"],  # compass without an azimuth: refused by both
     "wind.zones": [],  # repeatable START:SPEED@FROM strings, read by the profile (tests/test_conditions.py)
 }
 FLAGS = {key: name for name, (key, _) in common.OVERRIDES.items()}
