@@ -152,7 +152,25 @@ def show(prof, view, flags: dict[str, str]):
     else:
         add("rifle.click", "-")
     qty("atmosphere.temperature", air.temperature, view.unit("temperature"), "temperature")
-    qty("atmosphere.pressure", air.pressure, view.unit("pressure"), "pressure")
+    fi = prof.field_inputs
+    derived = (
+        "derived: from the density altitude"
+        if fi.density_altitude is not None
+        else "derived: the altimeter setting at the station altitude"
+        if fi.altimeter_setting is not None
+        else None
+    )
+    qty("atmosphere.pressure", air.pressure, view.unit("pressure"), "pressure", source=derived)
+    if fi.density_altitude is not None:
+        qty("atmosphere.density_altitude", fi.density_altitude, view.unit("altitude"), "length")
+    if fi.altimeter_setting is not None:
+        qty(
+            "atmosphere.altimeter_setting",
+            fi.altimeter_setting,
+            view.unit("pressure"),
+            "pressure",
+            source="the pressure given, pressure_reference sea-level",
+        )
     add("atmosphere.humidity", num(air.humidity * 100), "%")
     qty("atmosphere.altitude", air.altitude, view.unit("altitude"), "length")
     rho = density(air)
@@ -265,7 +283,11 @@ def show(prof, view, flags: dict[str, str]):
         add("truing.observations", str(len(tr.observations)), "", where)
 
     for k, (key, value, unit, _source) in enumerate(items):
-        if key in ("atmosphere.temperature", "atmosphere.pressure") and key in prof.defaults:
+        if (
+            key in ("atmosphere.temperature", "atmosphere.pressure")
+            and key in prof.defaults
+            and not (key == "atmosphere.pressure" and derived)
+        ):
             items[k] = (key, value, unit, _DEFAULT_SOURCE[key])
         if key == "rifle.scope_unit" and key in prof.defaults:
             items[k] = (key, value, unit, _DEFAULT_SOURCE[key])
