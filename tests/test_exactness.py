@@ -118,6 +118,9 @@ def test_bc_band_edges_are_exact_step_ends():
     rows = B.solve(B.shots(sh, n=2), [R1000], elevation=np.full(2, e))
     drop = float(np.asarray(rows.drop)[0, -1])
     assert abs(drop - ref) < 0.05 * INCH, f"batch {(drop - ref) / INCH:+.4f} in"
+    hits = B.impact(B.shots(sh, n=2), np.full(2, R1000), elevation=np.full(2, e))  # the Monte Carlo's path
+    assert np.all(np.abs(np.asarray(hits.drop).ravel() - ref) < 0.05 * INCH)
+    assert np.allclose(B.zero_elevation(B.shots(sh, n=2)), e, rtol=1e-9, atol=0)
 
 
 def test_bc_band_edges_with_a_coarse_step():
