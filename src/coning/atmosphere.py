@@ -59,20 +59,23 @@ def saturation_vapour_pressure(temperature: float) -> float:
 
 
 def _vapour_fraction(air: Air) -> float:
-    """RH% * e_s / 29.92 inHg of McCoy's humidity corrections, as a fraction of P0 (MEB pp. 167-169)."""
-    return air.humidity * saturation_vapour_pressure(air.temperature) / P0
+    """e/p, the vapour pressure e = RH e_s as a fraction of the station pressure p: McCoy's
+    ``RH% e_s/29.92 inHg`` (MEB pp. 167-169) with the station's pressure for his sea-level 29.92, so the
+    humidity factors are the gas law's for moist air, ρ = (p/(R T))(1 - 0.378 e/p), at any altitude
+    (issue 25; at 29.92 inHg they are McCoy's exactly)."""
+    return air.humidity * saturation_vapour_pressure(air.temperature) / air.pressure
 
 
 def density(air: Air) -> float:
-    """Air density in kg/m^3: dry-air gas law at the station, times McCoy's humidity factor
-    ``1 - 0.00378 RH% e_s/29.92`` (docs/physics.md §1)."""
+    """Air density in kg/m^3: dry-air gas law at the station, times the humidity factor
+    ``1 - 0.378 e/p`` (McCoy's ``1 - 0.00378 RH% e_s/29.92`` at sea-level pressure; docs/physics.md §1)."""
     dry = air.pressure / (R_AIR * air.temperature)
     return dry * (1.0 - 0.378 * _vapour_fraction(air))
 
 
 def speed_of_sound(air: Air) -> float:
-    """Speed of sound in m/s: sqrt(gamma R T) (= 49.0223 sqrt(T degR) ft/s), times McCoy's
-    humidity factor ``1 + 0.0014 RH% e_s/29.92`` (docs/physics.md §1)."""
+    """Speed of sound in m/s: sqrt(gamma R T) (= 49.0223 sqrt(T degR) ft/s), times the humidity factor
+    ``1 + 0.14 e/p`` (McCoy's ``1 + 0.0014 RH% e_s/29.92`` at sea-level pressure; docs/physics.md §1)."""
     return math.sqrt(GAMMA * R_AIR * air.temperature) * (1.0 + 0.14 * _vapour_fraction(air))
 
 
@@ -83,7 +86,7 @@ def density_ratio(air: Air) -> float:
 
 def asm_density() -> float:
     """Density of the Army Standard Metro atmosphere (59 degF, 29.53 inHg, 78 % RH), kg/m^3, by ``density``:
-    1.20298 kg/m^3, 0.036 % below its tabulated 0.0751265 lb/ft^3 (``constants.ASM_DENSITY_TABULATED``)."""
+    1.20290 kg/m^3, 0.042 % below its tabulated 0.0751265 lb/ft^3 (``constants.ASM_DENSITY_TABULATED``)."""
     return density(Air(temperature=ASM_TEMPERATURE, pressure=ASM_PRESSURE, humidity=ASM_HUMIDITY))
 
 
@@ -92,3 +95,39 @@ def asm_to_icao_bc() -> float:
     thinner than ICAO's, is that much smaller referenced to ICAO (the retardation ρ CD_G/BC is the same;
     the form factor of docs/physics.md §2)."""
     return asm_density() / RHO0
+
+
+# --- field inputs (issue 25): density altitude and the altimeter setting ----------------------------
+
+
+def geometric(geopotential_height: float) -> float:
+    """The geometric altitude of a geopotential one (the inverse of ``geopotential``)."""
+    return EARTH_RADIUS * geopotential_height / (EARTH_RADIUS - geopotential_height)
+
+
+def density_altitude(air: Air) -> float:
+    """The density altitude of ``air`` (m, geometric): the altitude of the ICAO standard atmosphere whose
+    density is this air's (humidity included, as a Kestrel reports it). ICAO Doc 7488/3: ρ = ρ0 (T/T0)^(g0/(L R) - 1)
+    with T = T0 - L H, so H = (T0/L)(1 - (ρ/ρ0)^(1/4.25588))."""
+    h = T0 / LAPSE * (1.0 - (density(air) / RHO0) ** (1.0 / (PRESSURE_EXPONENT - 1.0)))
+    return geometric(h)
+
+
+def from_density_altitude(
+    density_alt: float, temperature: float | None, humidity: float = 0.0, altitude: float = 0.0
+) -> Air:
+    """Station air of the density altitude ``density_alt`` (m): the ICAO density there, at the station
+    ``temperature`` (K; None = the ICAO temperature at the density altitude, so the air is ICAO's there) and
+    ``humidity``; the pressure is what gives that density (``density`` is linear in the pressure)."""
+    std = icao(density_alt)
+    t = std.temperature if temperature is None else temperature
+    rho = std.pressure / (R_AIR * std.temperature)  # ICAO's density at the density altitude
+    moist = Air(temperature=t, pressure=1.0, humidity=humidity, altitude=altitude)
+    return Air(temperature=t, pressure=rho / density(moist), humidity=humidity, altitude=altitude)
+
+
+def station_pressure(altimeter_setting: float, altitude: float) -> float:
+    """Station pressure (Pa) from an altimeter setting (QNH: the pressure reduced to sea level, Pa) at the
+    station ``altitude`` (m): the standard atmosphere's pressure-height relation with QNH for P0,
+    ``p = QNH (1 - L H/T0)^(g0/(L R))``, H geopotential (ICAO Doc 7488/3; the altimeter's own relation)."""
+    return altimeter_setting * (1.0 - LAPSE * geopotential(altitude) / T0) ** PRESSURE_EXPONENT

@@ -76,6 +76,8 @@ class Shot:
     bc_bands: tuple[tuple[float, float], ...] = ()
     # Drag scale: (Mach, factor) knots multiplying CD, piecewise linear, constant beyond the ends.
     drag_scale: tuple[tuple[float, float], ...] = ()
+    # Gravity (m/s^2): standard unless the site's latitude gives WGS-84 normal gravity (gravity.py, issue 25).
+    gravity: float = G0
 
     @property
     def area(self) -> float:
@@ -235,10 +237,11 @@ def shot_rates(
     sqrt=math.sqrt,
     wind_vertical=0.0,
     omega=None,
+    gravity=G0,
 ):
     """``make_rates`` for a shot: drag constant ``k = S i/(2m)``, the wind (horizontal, plus an upward
     ``wind_vertical``) turned into the (possibly inclined) LOS frame, gravity's components in it, and the
-    Earth's rotation ``omega`` in the LOS frame or None. Shot values may be numpy arrays (pass numpy's
+    Earth's rotation ``omega`` in the LOS frame or None; ``gravity`` the local g (m/s^2). Shot values may be numpy arrays (pass numpy's
     ``cos``/``sin``); ``look`` is one angle for all."""
     sin_l, cos_l = math.sin(look), math.cos(look)
     wx, wz = wind_components(wind_speed, wind_from, cos, sin) if wind else (0.0, 0.0)
@@ -248,7 +251,9 @@ def shot_rates(
     else:
         v_wind = (wx * cos_l + wv * sin_l, -wx * sin_l + wv * cos_l, wz)
     k_drag = area * form_factor / (2.0 * mass)
-    return make_rates(k_drag, cd, v_wind, -G * sin_l, -G * cos_l, sin_l, cos_l, rho0, a0, t0, sqrt, omega), v_wind
+    return make_rates(
+        k_drag, cd, v_wind, -gravity * sin_l, -gravity * cos_l, sin_l, cos_l, rho0, a0, t0, sqrt, omega
+    ), v_wind
 
 
 def wind_segments(shot: Shot) -> tuple[tuple[float, float, float, float], ...]:
@@ -268,16 +273,24 @@ class _Segment(NamedTuple):
     start: float  # m along the LOS: these rates apply from here on
     rates: object
     mach: object
+    # With BC-band edges: the rates of each band, fastest first, its factor fixed (``_advance`` flies each
+    # sub-step between edges in one band, as a step that ends exactly at the edge must).
+    bands: tuple = ()
 
 
 class _Model:
     """The equations of motion of a shot: one ``_Segment`` per wind along the range, and ``launch``."""
 
-    __slots__ = ("segments", "launch")
+    __slots__ = ("segments", "launch", "edges")
 
-    def __init__(self, segments: tuple[_Segment, ...], launch):
+    def __init__(self, segments: tuple[_Segment, ...], launch, edges: tuple[float, ...] = ()):
         self.segments = segments
         self.launch = launch
+        self.edges = edges  # Mach of each BC-band edge (a jump in CD), decreasing: exact step ends
+
+    def edges_below(self, mach: float) -> list[float]:
+        """The BC-band edges a bullet at ``mach`` will still cross, in the order it crosses them."""
+        return [e for e in self.edges if e < mach]
 
     @property
     def rates(self):
@@ -306,37 +319,47 @@ def _model(shot: Shot, *, wind: bool = True, level: bool = False, zero: bool = F
     wind = wind and not zero
     rho0, a0, t0 = density(air), speed_of_sound(air), air.temperature
     sin_l, cos_l = math.sin(look), math.cos(look)
-    cd = _drag.interpolator(shot.drag_mach, shot.drag_cd)
+    plain_cd = _drag.interpolator(shot.drag_mach, shot.drag_cd)
+    cd = plain_cd
     if shot.bc_bands or shot.drag_scale:
-        cd = _drag.modulated(cd, a0, shot.bc_bands, shot.drag_scale)
+        cd = _drag.modulated(plain_cd, a0, shot.bc_bands, shot.drag_scale)
+    edge_speeds, factors = band_factors(shot.bc_bands)
+    band_cds = (
+        tuple(_drag.modulated(plain_cd, a0, ((0.0, f),), shot.drag_scale) for f in factors) if edge_speeds else ()
+    )
     omega = None
     if shot.latitude is not None and shot.azimuth is not None and not zero:
         omega = earth_rotation(shot.latitude, shot.azimuth, look)
     lapse_t = LAPSE / t0
 
     def segment(start, speed, wind_from, vertical) -> _Segment:
-        rates, v_wind = shot_rates(
-            shot.area,
-            shot.mass,
-            shot.form_factor,
-            cd,
-            speed,
-            wind_from,
-            look,
-            rho0,
-            a0,
-            t0,
-            wind=wind,
-            wind_vertical=vertical,
-            omega=omega,
-        )
+        def rates_with(drag):
+            return shot_rates(
+                shot.area,
+                shot.mass,
+                shot.form_factor,
+                drag,
+                speed,
+                wind_from,
+                look,
+                rho0,
+                a0,
+                t0,
+                wind=wind,
+                wind_vertical=vertical,
+                omega=omega,
+                gravity=shot.gravity,
+            )
+
+        rates, v_wind = rates_with(cd)
+        bands = tuple(rates_with(c)[0] for c in band_cds)
 
         def mach(x, s):
             ux, uy, uz = s[3] - v_wind[0], s[4] - v_wind[1], s[5] - v_wind[2]
             ratio = 1.0 - lapse_t * (x * sin_l + s[1] * cos_l)
             return math.sqrt(ux * ux + uy * uy + uz * uz) / (a0 * math.sqrt(ratio))
 
-        return _Segment(start, rates, mach)
+        return _Segment(start, rates, mach, bands)
 
     if not wind:
         winds = ((0.0, 0.0, 0.0, 0.0),)
@@ -358,7 +381,46 @@ def _model(shot: Shot, *, wind: bool = True, level: bool = False, zero: bool = F
             horizontal * math.sin(windage),
         )
 
-    return _Model(tuple([segment(*w) for w in winds]), launch)
+    return _Model(tuple([segment(*w) for w in winds]), launch, tuple(v / a0 for v in edge_speeds))
+
+
+def band_factors(bands) -> tuple[tuple[float, ...], tuple[float, ...]]:
+    """(edges, factors) of BC bands (``Shot.bc_bands``, increasing velocity, each applying above its
+    velocity, the lowest below it too; ``drag.band_index``): the velocities (m/s, decreasing) where the
+    factor changes, and the factor above the first edge, then below each edge in turn (one more than
+    the edges). No edges (one band, or all equal): ((), ())."""
+    edges = sorted({v for (v, f), (_, f_below) in zip(bands[1:], bands) if f != f_below}, reverse=True)
+    if not edges:
+        return (), ()
+    thresholds = [v for v, _ in bands]
+    below = [bands[max(_drag.band_index(thresholds, v), 0)][1] for v in edges]  # at v itself: the band below
+    return tuple(edges), (bands[-1][1], *below)
+
+
+def band_edges(bands, a0: float) -> tuple[float, ...]:
+    """The Mach numbers, decreasing, where a BC band's factor changes (``drag.modulated`` reads the band
+    from M a0)."""
+    return tuple(v / a0 for v in band_factors(bands)[0])
+
+
+def _advance(seg: _Segment, x: float, s, x_next: float, edges: list[float], m: float):
+    """One RK4 step from ``x`` to ``x_next``, ended and restarted exactly at every BC-band edge it crosses
+    (``edges``, decreasing Mach, popped as crossed), each sub-step flown in one band (``_Segment.bands``):
+    CD jumps at an edge, and an RK4 step across a jump, or with a stage that reads the other band, is only
+    first-order accurate (0.76 in at 1000 yd for 50 yd steps, issue 25). Returns (state at x_next, and the
+    start, state and Mach of the last sub-step, and the segment with its band's rates, for the Mach
+    events' refinement)."""
+    band = seg._replace(rates=seg.bands[len(seg.bands) - 1 - len(edges)])
+    s1 = rk4_step(band.rates, x, s, x_next - x)
+    while edges:
+        m1 = seg.mach(x_next, s1)
+        if m1 > edges[0]:
+            break
+        x, s = _refine(band, x, s, m, x_next, s1, m1, edges[0])
+        m = edges.pop(0)
+        band = seg._replace(rates=seg.bands[len(seg.bands) - 1 - len(edges)])
+        s1 = rk4_step(band.rates, x, s, x_next - x) if x_next > x else s
+    return s1, x, s, m, band
 
 
 def step_grid(stops, step: float) -> list[float]:
@@ -389,8 +451,16 @@ def _height_at(model: _Model, shot: Shot, elevation: float, x_target: float) -> 
     n = max(1, math.ceil(x_target / shot.step))
     h = x_target / n
     vmin = shot.min_velocity
-    for _ in range(n):
-        s = rk4_step(rates, x, s, h)
+    seg = model.segments[0]
+    m = seg.mach(x, s) if model.edges else 0.0
+    edges = model.edges_below(m)
+    for k in range(n):
+        if edges:
+            x_next = x_target if k == n - 1 else x + h
+            s, _, _, m, _ = _advance(seg, x, s, x_next, edges, m)
+            m = seg.mach(x_next, s)
+        else:
+            s = rk4_step(rates, x, s, h)
         x += h
         if not (s[3] > 0.0 and s[3] * s[3] + s[4] * s[4] >= vmin * vmin):
             raise TrajectoryError(
@@ -639,11 +709,16 @@ def _solve(shot: Shot, stops: list[float], elevation: float, dense: bool, events
     thresholds = [(TRANSONIC_MACH, "transonic"), (SUBSONIC_MACH, "subsonic")] if events else []
     thresholds = [th for th in thresholds if m_prev > th[0]]
     vmin2 = shot.min_velocity**2
+    edges = model.edges_below(m_prev)
     for seg, nodes in pieces:
         rates, mach = seg.rates, seg.mach
         for x_next in nodes:
             s_prev, x_prev = s, x
-            s = rk4_step(rates, x, s, x_next - x)
+            band = seg
+            if edges:  # the Mach events below refine within the last sub-step, in its band
+                s, x_sub, s_sub, m_sub, band = _advance(seg, x, s, x_next, edges, mach(x, s))
+            else:
+                s, x_sub = rk4_step(rates, x, s, x_next - x), x
             x = x_next
             v2 = s[3] * s[3] + s[4] * s[4] + s[5] * s[5]
             if not (s[3] > 0.0 and v2 >= vmin2 and math.isfinite(v2)):
@@ -663,7 +738,10 @@ def _solve(shot: Shot, stops: list[float], elevation: float, dense: bool, events
                 m_now = mach(x, s)
                 while thresholds and m_now <= thresholds[0][0]:
                     target, name = thresholds.pop(0)
-                    xe, se = _refine(seg, x_prev, s_prev, m_prev, x, s, m_now, target)
+                    if x_sub != x_prev and m_sub > target:
+                        xe, se = _refine(band, x_sub, s_sub, m_sub, x, s, m_now, target)
+                    else:
+                        xe, se = _refine(band, x_prev, s_prev, m_prev, x, s, m_now, target)
                     t_dx_e = (
                         t_dx_prev + _t_dx_step(xe - x_prev, s_prev[0], s_prev[3], se[0], se[3]) if closed_form else 0.0
                     )
@@ -687,17 +765,22 @@ def time_to_mach(shot: Shot, target: float, elevation: float | None = None, limi
     m_prev = model.mach(x, s)
     if m_prev <= target:
         return _row(shot, model.mach, elevation, 0.0, s, kind=f"mach {target:g}")
+    edges = model.edges_below(m_prev)
     while x < limit:
         seg = model.at(x)
         x_next = x + shot.step
         s_prev, x_prev = s, x
-        s = rk4_step(seg.rates, x, s, shot.step)
+        band = seg
+        if edges:
+            s, x_prev, s_prev, m_prev, band = _advance(seg, x, s, x_next, edges, m_prev)
+        else:
+            s = rk4_step(seg.rates, x, s, shot.step)
         x = x_next
         if not (s[3] > 0.0 and math.isfinite(s[3])):
             return None
         m_now = seg.mach(x, s)
         if m_now <= target:
-            xe, se = _refine(seg, x_prev, s_prev, m_prev, x, s, m_now, target)
+            xe, se = _refine(band, x_prev, s_prev, m_prev, x, s, m_now, target)
             return _row(shot, seg.mach, elevation, xe, se, kind=f"mach {target:g}")
         m_prev = m_now
     return None
