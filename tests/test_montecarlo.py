@@ -437,3 +437,54 @@ def test_progress_bar_only_on_a_terminal(tmp_path):
     assert json.loads(out)["shots"] == 20000  # stdout stays clean JSON
     code, out, seen = _in_terminal(["--quiet"] + args, env)
     assert code == 0 and seen == b"" and json.loads(out)["shots"] == 20000
+
+
+# --- a wind-speed SD without a wind direction (issue 23 item 4) ------------------------------------
+
+
+def _calm(direction: str | None):
+    """The M118LR profile calm, with its [wind] from as given (None: no direction at all)."""
+    source, text = P.read_text("m118lr-175")
+    data = P.decode(source, text)
+    data["wind"] = {"speed": "0 mph"} if direction is None else {"speed": "0 mph", "from": direction}
+    return P.parse_profile(data, source)
+
+
+def test_a_wind_sd_without_a_direction_is_a_crosswind_error():
+    """Calm and no direction: the speed error is a crosswind from 9 o'clock (stated), not along the head wind a
+    missing direction defaults to (which gave 0.00 mil horizontal and a 100 % hit at 1000 yd)."""
+    unc = M.Uncertainty(wind_speed=2 * MPH)
+    target = M.Target(10 * INCH, 10 * INCH, True)
+    bare = M.prepare(_calm(None), R, unc, target)
+    nine = M.prepare(_calm("9 oclock"), R, unc, target)
+    head = M.prepare(_calm("12 oclock"), R, unc, target)
+    assert not bare.wind_error_from_stated and bare.wind_error_from == pytest.approx(1.5 * math.pi)
+    assert nine.wind_error_from_stated and head.wind_error_from_stated
+    t_bare, t_nine = M.simulate(bare, 4000, seed=3).total, M.simulate(nine, 4000, seed=3).total
+    assert t_bare.sd_horizontal == pytest.approx(t_nine.sd_horizontal, rel=1e-9)
+    # The windage is close to linear in the crosswind: SD = |windage of a 2 mph crosswind| within 3 %.
+    windy = _calm("9 oclock")
+    windy = dataclasses.replace(windy, wind=dataclasses.replace(windy.wind, speed=2 * MPH))
+    row = table.build(windy, [R], jump=False, spin_drift=False).rows[0]
+    assert t_bare.sd_horizontal == pytest.approx(abs(row.windage), rel=0.03)
+    assert t_bare.sd_horizontal > 0.3 * MOA * R  # about 0.4 mil, not 0
+    t_head = M.simulate(head, 4000, seed=3).total  # stated as a head wind: it says so, and moves no shot sideways
+    assert t_head.sd_horizontal < 0.02 * t_bare.sd_horizontal
+
+
+def test_the_output_states_the_wind_sd_direction(capsys, tmp_path):
+    path = tmp_path / "calm.toml"
+    source, text = P.read_text("m118lr-175")
+    path.write_text(text.split("[wind]")[0])
+    args = ["montecarlo", str(path), "--range", "1000yd", "--wind-sd", "2", "--shots", "2000", "--seed", "1"]
+    code, out, err = run(capsys, *args, "--no-sources")
+    assert code == 0, err
+    assert "wind-speed SD as a crosswind from 9 o'clock (270°): the profile gives no wind" in out
+    code, out, err = run(capsys, *args, "--format", "json")
+    doc = json.loads(out)["uncertainty"]
+    assert (doc["wind_sd_from_clock"], doc["wind_sd_from_deg"], doc["wind_sd_from_stated"]) == (9.0, 270.0, False)
+    assert "crosswind from 9 o'clock" in doc["wind_sd_direction"]
+    code, out, err = run(capsys, *args, "--wind-from", "3oclock", "--format", "json")
+    doc = json.loads(out)["uncertainty"]
+    assert (doc["wind_sd_from_clock"], doc["wind_sd_from_stated"]) == (3.0, True)
+    assert doc["wind_sd_direction"] == "wind-speed SD along the wind from 3 o'clock (90°)"

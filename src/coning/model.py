@@ -118,6 +118,7 @@ class Wind:
     zones: tuple[WindZone, ...] = ()  # later winds along the range; ``speed``/``direction`` blow before
     # (speed SD m/s, direction SD rad) of each zone as [[wind.zones]] gives them (Monte Carlo), None where not
     zone_sds: tuple[tuple[float | None, float | None], ...] = ()
+    direction_stated: bool = True  # False: no [wind] from (nor --wind-from); ``direction`` is then a default
 
     def at_muzzle(self) -> tuple[float, float]:
         """(speed, from) of the wind at the muzzle (a zone from 0 replaces the plain wind)."""

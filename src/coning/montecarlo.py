@@ -7,6 +7,9 @@ it saw in the full run.
 
 The shot model (docs/physics.md §2 with the corrections of ``coning table``):
 - the rifle is zeroed once, at the profile's conditions (``trajectory.zero_elevation``);
+- a wind's speed error acts along that wind's direction; a profile that states no wind direction (calm,
+  no [wind] from) has its speed error taken as a crosswind from 9 o'clock (``UNSTATED_WIND_FROM``), and
+  the result says so (``Problem.wind_error_from_stated``);
 - the shooter holds the ``coning table`` solution for the nominal range and wind: the dial angles
   of ``table.dial_angles``, which move the point of impact by ``d tan(angle)`` at distance d;
 - each shot flies the point-mass trajectory (``batch``) with its own muzzle velocity, BC, wind
@@ -60,6 +63,9 @@ SOURCE_SHOTS = 100_000  # each source rerun alone with at most this many shots
 _GRID = 97  # nodes of the tabulated jump (vs crosswind) and spin drift (vs distance)
 _SPAN = 7.0  # the tables reach this many standard deviations
 ES_DIRECTIONS = 180  # directions whose extreme shots are kept for the extreme spread
+# A wind-speed SD with no wind direction given is a crosswind uncertainty: the wind taken from 9 o'clock
+# (from the left; a wind from the right mirrors it), never along the head wind a missing direction defaults to.
+UNSTATED_WIND_FROM = 1.5 * math.pi  # rad, from, clockwise from a head wind
 
 
 @dataclass(frozen=True)
@@ -182,6 +188,10 @@ class Problem:
     # plain wind or a zone from 0; 1, 2, ...: the zones beyond, in range order).
     zone_wind: tuple[int, ...] = ()
     winds: int = 1
+    # The direction the wind at the muzzle blows from, along which its speed error acts (rad), and whether
+    # the profile (or the shooter) stated it; unstated, it is UNSTATED_WIND_FROM.
+    wind_error_from: float = UNSTATED_WIND_FROM
+    wind_error_from_stated: bool = False
 
     def wind_sds(self, source: str, unc: Uncertainty) -> np.ndarray:
         """The SD of each wind (``winds``) for ``source`` ("wind" or "wind_dir")."""
@@ -212,6 +222,9 @@ def prepare(
 ) -> Problem:
     """The nominal ``coning table`` solution at ``distance`` and the corrections tabulated over the spread
     of crosswinds and distances the shots will see (each value from ``solution.jump``/``solution.drift``)."""
+    stated = profile.wind.direction_stated or any(z.start <= 0.0 for z in profile.wind.zones)
+    if not stated:  # a speed error along the default head wind would be no crosswind error at all
+        profile = replace(profile, wind=replace(profile.wind, direction=UNSTATED_WIND_FROM))
     corr = _table.corrections(
         profile, jump=jump, jump_method=jump_method, spin_drift=spin_drift, drift_method=drift_method, sg=sg, scf=scf
     )
@@ -277,6 +290,8 @@ def prepare(
         notes=rt.notes,
         zone_wind=zone_wind,
         winds=winds,
+        wind_error_from=float(muzzle_from),
+        wind_error_from_stated=stated,
     )
 
 

@@ -713,6 +713,7 @@ def _wind(r: _Reader, w, system: U.System, defaults: list[str]) -> Wind:
     wind = Wind(
         speed=speed or 0.0,
         direction=direction,
+        direction_stated="from" in w,
         zones=zones,
         zone_sds=sds if any(v is not None for pair in sds for v in pair) else (),
     )

@@ -36,6 +36,22 @@ def _sd_text(source: str, value: float, prof, out, winds=None) -> str:
     return f"{value / (U.MOA if unit == 'moa' else U.MIL):.4g} {'MOA' if unit == 'moa' else 'mil'}"
 
 
+def wind_error_text(p, out) -> str:
+    """The direction a wind-speed error acts along: the wind's stated one, or the crosswind assumed."""
+    from .views import clock_text
+
+    where = f"from {clock_text(p.wind_error_from)} ({math.degrees(p.wind_error_from) % 360:.0f}°)"
+    if not p.wind_error_from_stated:
+        return (
+            f"wind-speed SD as a crosswind {where}: the profile gives no wind direction "
+            "(--wind-from, or [wind] from, sets it)"
+        )
+    text = f"wind-speed SD along the wind {where}"
+    if abs(math.sin(p.wind_error_from)) < 0.005:
+        text += ": a head or tail wind, so it moves the impact up and down only"
+    return text + ("; each zone's along its own" if p.winds > 1 else "")
+
+
 NO_SOURCES = (
     "no error source given (--mv-sd, --bc-sd, --wind-sd, --wind-dir-sd, --range-sd, --aim-sd): every "
     "shot flies the same, so the hit probability says only whether the hold hits"
@@ -139,6 +155,9 @@ def view(result, prof, out, raw_target: str = ""):
         "the hold carries the range table's corrections; each shot's crosswind jump and spin drift at its own "
         "distance are added",
     ]
+    wind_line = wind_error_text(p, out)
+    if p.spread("wind") > 0:
+        sub.append(wind_line)
     if p.winds > 1:
         foot.append(
             f"wind zones: one wind error for all {p.winds} winds along the range (--wind-zones-correlated)"
@@ -204,6 +223,10 @@ def view(result, prof, out, raw_target: str = ""):
         "aim_sd_moa": clean(unc.aim / U.MOA, 4),
         "aim_sd_mil": clean(unc.aim / U.MIL, 4),
         "wind_zones": "correlated" if unc.correlated else "independent",
+        "wind_sd_from_clock": clean(U.clock_of(p.wind_error_from), 3),
+        "wind_sd_from_deg": clean(math.degrees(p.wind_error_from) % 360, 2),
+        "wind_sd_from_stated": p.wind_error_from_stated,
+        "wind_sd_direction": wind_line,
     }
     doc = {
         "profile": prof.name,
