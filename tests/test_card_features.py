@@ -318,6 +318,11 @@ BAD = [
     (["pbr", "--vital", "6", "--zero", "200"], "--zero"),
     (["pbr", "--vital", "6", "--wind", "10"], "--wind"),
     (["pbr", "--vital", "6", "--look-angle", "10"], "--look-angle"),
+    (["pbr", "--vital", "6", "--cant", "5"], "--cant"),
+    (["pbr", "--vital", "6", "--wind-zone", "300:5@3oclock"], "--wind-zone"),
+    (["pbr", "--vital", "6", "--latitude", "45"], "--latitude"),
+    (["pbr", "--vital", "6", "--wind-from", "9oclock"], "--wind-from"),
+    (["pbr", "--vital", "6", "--wind", "0", "--wind-from", "noon"], "--wind-from"),
     (["pbr", "--vital", "6", "--format", "docx"], "--format"),
     (["pbr", "--vital", "6", "--units", "furlongs"], "--units"),
 ]
@@ -378,3 +383,39 @@ def test_bad_library_options(kwargs):
 
     with pytest.raises(InputError):
         hunting.Options(**kwargs)
+
+
+@pytest.mark.parametrize(
+    "args",
+    [
+        ["pbr", "--vital", "6in", "--wind", "0"],
+        ["pbr", "--vital", "6in", "--wind", "0mph", "--wind-from", "9oclock"],
+        ["card", "--wind", "0", "--format", "json"],
+        ["card", "--wind", "0 m/s", "--wind-from", "3oclock", "--format", "json"],
+    ],
+    ids=lambda a: " ".join(a),
+)
+def test_wind_0_is_accepted_where_the_wind_has_no_meaning(capsys, args):
+    """A script passes --wind 0 to every command (issue 23 item 6): the commands that use no wind take it."""
+    code, out, err = run(capsys, *args)
+    assert code == 0, err
+    assert out
+
+
+def test_pbr_lists_no_condition_it_does_not_apply(capsys, tmp_path):
+    """pbr flies a level, calm, upright shot on a still Earth: a profile's cant, wind zones and site are not
+    listed as applied (issue 23 item 6)."""
+    source, text = P.read_text("m118lr-175")
+    path = tmp_path / "windy.toml"
+    path.write_text(
+        text.split("[wind]")[0]
+        + '[wind]\nspeed = "10 mph"\nfrom = "9 oclock"\n[[wind.zones]]\nstart = "300 yd"\nspeed = "5 mph"\n'
+        + 'from = "3 oclock"\n[site]\nlatitude = "45 deg"\nazimuth = "90 deg"\n[shot]\ncant = "3 deg"\n'
+    )
+    code, out, err = run(capsys, "pbr", str(path), "--vital", "6in", "--format", "json")
+    assert code == 0, err
+    cond = json.loads(out)["conditions"]
+    assert cond["wind_speed_mph"] == 0 and cond["wind_zones"] == []
+    assert cond["latitude_deg"] is None and cond["azimuth_deg"] is None and cond["cant_deg"] == 0
+    code, out, err = run(capsys, "pbr", str(path), "--vital", "6in")
+    assert code == 0 and "cant" not in out and "wind zone" not in out and "latitude" not in out

@@ -26,7 +26,7 @@ from .common import (
     progress,
     with_shot_options,
 )
-from .hunting import ComeUpsOpt, MinEnergyOpt, MinVelocityOpt, TargetAngleOpt, TargetSpeedOpt
+from .hunting import ComeUpsOpt, MinEnergyOpt, MinVelocityOpt, TargetAngleOpt, TargetSpeedOpt, no_wind_only
 from .hunting import options as hunting_options
 
 # --- card -------------------------------------------------------------------------------------
@@ -133,11 +133,9 @@ def register(app, profile_app) -> None:
 
         if out is not None and not out.strip():
             raise UsageProblem("--out '': give a file name")
-        if wind is not None or wind_from is not None:
-            flag = "--wind" if wind is not None else "--wind-from"
-            raise UsageProblem(
-                f"{flag}: a card shows holds for several full-value winds from both sides; use --winds 5,10,15"
-            )
+        no_wind_only(
+            wind, wind_from, "a card shows holds for several full-value winds from both sides; use --winds 5,10,15"
+        )
         fmt = _card_format(fmt, out)
         check_choice(size, C.SIZES, "--size")
         if fmt in R.BINARY_FORMATS:

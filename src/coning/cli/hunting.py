@@ -17,6 +17,7 @@ from .common import (
     UsageProblem,
     check_choice,
     emit,
+    flag_quantity,
     load,
     with_shot_options,
 )
@@ -174,6 +175,33 @@ def options(
     )
 
 
+def no_wind_only(wind: Optional[str], wind_from: Optional[str], why: str) -> None:
+    """``--wind``/``--wind-from`` on a command where the wind has no meaning: ``--wind 0`` (a script passes it to
+    every command), with any ``--wind-from``, is accepted as the no wind the command uses; any other wind is
+    refused with ``why``."""
+    if wind is None and wind_from is None:
+        return
+    if wind is None:
+        raise UsageProblem(f"--wind-from: {why}")
+    speed = flag_quantity(wind, "wind", "imperial")  # zero is zero in either unit system
+    if speed != 0:
+        raise UsageProblem(f"--wind {wind}: {why} (--wind 0 is accepted)")
+    if wind_from is not None:
+        try:
+            U.parse_direction(wind_from)
+        except U.UnitError as exc:
+            raise UsageProblem(f"--wind-from: {exc}") from None
+
+
+# The shared inputs ``coning pbr`` cannot honour: its path is a level, calm sight-in on a still Earth.
+PBR_REFUSED = {
+    "cant": "the point-blank range is found for an upright rifle (no cant)",
+    "wind_zone": "the point-blank range is a no-wind sight-in",
+    "latitude": "the point-blank range leaves out the Earth's rotation (a sight-in on a flat range)",
+    "azimuth": "the point-blank range leaves out the Earth's rotation (a sight-in on a flat range)",
+}
+
+
 def register(app, profile_app) -> None:
     """Add ``coning pbr`` to the app."""
 
@@ -207,12 +235,12 @@ def register(app, profile_app) -> None:
 
         for flag, given, why in (
             ("--zero", zero, "pbr finds the zero"),
-            ("--wind", wind, "the point-blank range is a level, no-wind sight-in"),
-            ("--wind-from", wind_from, "the point-blank range is a level, no-wind sight-in"),
             ("--look-angle", look_angle, "the point-blank range is a level, no-wind sight-in"),
+            *((f"--{n.replace('_', '-')}", overrides.get(n) or None, why) for n, why in PBR_REFUSED.items()),
         ):
             if given is not None:
-                raise UsageProblem(f"{flag}: {why}")
+                raise UsageProblem(f"{flag}: {why}; pbr does not take it")
+        no_wind_only(wind, wind_from, "the point-blank range is a level, no-wind sight-in")
         prof, out = load(profile, overrides, units)
         v = positive("--vital", vital, "drop", out.system)
         if v > pbr.MAX_VITAL:

@@ -22,8 +22,17 @@ _UNIT_NAMES = {"in": "inches", "cm": "centimetres"}
 # --- point-blank range --------------------------------------------------------------------------
 
 
+def _as_flown(p):
+    """The profile as ``pbr`` flies it: level, calm, upright, on a still Earth (what it does not apply is not
+    listed among its conditions)."""
+    from ..model import ShotSpec, Site
+
+    return replace(p, wind=replace(p.wind, speed=0.0, zones=(), zone_sds=()), site=Site(), shot=ShotSpec())
+
+
 def point_blank(res, out: Out) -> tuple[Tabular, dict]:
     p = res.profile
+    flown = _as_flown(p)
     rng, ru = (lambda m: out("range", m)), out.unit("range")
     du = out.unit("drop")
     half = res.radius
@@ -55,7 +64,7 @@ def point_blank(res, out: Out) -> tuple[Tabular, dict]:
         Column("quantity", "quantity", None, "left"),
         Column("value", "value", None),
         Column("unit", "unit", None, "left"),
-        Column("note", "", None, "left"),
+        Column("note", "", None, "left", wrap=True),
     ]
     title = (
         f"Point-blank range: {p.name}, {p.bullet.name}, {out('velocity', p.rifle.muzzle_velocity):.0f} "
@@ -73,7 +82,7 @@ def point_blank(res, out: Out) -> tuple[Tabular, dict]:
         title=title,
         columns=cols,
         rows=rows,
-        subtitle=[conditions_text(replace(p, wind=replace(p.wind, speed=0.0)), out)],
+        subtitle=[conditions_text(flown, out)],
         footer=foot,
     )
     r3 = lambda m: clean(out("range", m), 2)
@@ -96,7 +105,7 @@ def point_blank(res, out: Out) -> tuple[Tabular, dict]:
             out.key("energy", "energy"): clean(out("energy", at.energy), 0),
             "time_s": clean(at.time, 4),
         },
-        "conditions": conditions(replace(p, wind=replace(p.wind, speed=0.0)), out),
+        "conditions": conditions(flown, out),
     }
     return tab, doc
 
