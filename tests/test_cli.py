@@ -158,7 +158,14 @@ def test_jump_command_contract(coning_json):
     assert left["crosswind_mph"] == pytest.approx(10)
     assert [o["range_yd"] for o in left["offsets"]] == [100, 200, 300, 600, 1000]
     off200 = next(o for o in left["offsets"] if o["range_yd"] == 200)
-    assert off200["vertical_in"] == pytest.approx(-0.84, abs=0.01)
+    # the offsets follow the method the tables apply (McCoy by default), the others beside it (issue 25 item 5)
+    assert doc["applied_method"] == "mccoy" and left["applied_mrad"] == left["mccoy_mrad"]
+    assert off200["vertical_in"] == off200["mccoy_in"] == pytest.approx(-0.70, abs=0.01)
+    assert off200["coning_in"] == pytest.approx(-0.84, abs=0.01)
+    assert off200["litz_in"] == pytest.approx(left["litz_mrad"] * 1e-3 * 190 * 36, abs=0.01)
+    coning = coning_json("jump", "--wind", "10", "--jump-method", "coning")
+    assert coning["applied_method"] == "coning"
+    assert next(o for o in coning["rows"][0]["offsets"] if o["range_yd"] == 200)["vertical_in"] == off200["coning_in"]
     head = coning_json("jump", "--wind", "10", "--wind-from", "12oclock")  # no crosswind: said, not zeros
     assert head["crosswind"] is False and head["rows"] == [] and "no crosswind" in head["wind"][0]
 

@@ -200,6 +200,6 @@ def test_field_examples_run(coning, tmp_path, path):
 
 def test_terminal_tables_keep_bracketed_key_names(tmp_path):
     """Rich must not read "[bullet.aero]" in a source column as markup and drop it."""
-    rc, tty, _ = _in_pty(["stability"], _env(tmp_path), "stdout", tmp_path)
+    rc, tty, _ = _in_pty(["stability", "-v"], _env(tmp_path), "stdout", tmp_path)
     assert rc == 0 and BOX.search(tty)
     assert "[bullet.aero]" in tty and "[bullet.inertia]" in tty

@@ -39,6 +39,15 @@ COMMANDS = {
 }
 
 
+JUMP_ROWS = {  # coning jump's method rows: label -> the JSON key stem of its jump and offsets
+    "McCoy (applied)": "mccoy",
+    "coning theory": "coning",
+    "firing-point": "firing_point",
+    "McCoy+CD": "mccoy_adjusted",
+    "Litz": "litz",
+}
+
+
 def _terminal(args: list[str], columns: int, tmp_path) -> str:
     """What a terminal ``columns`` wide shows for ``coning ARGS`` (escapes removed)."""
     primary, secondary = pty.openpty()
@@ -130,7 +139,8 @@ def _check_rows(screen: str, keys: list[str], rows: list[tuple[str, dict]]) -> i
 @pytest.mark.parametrize("name", list(COMMANDS))
 def test_terminal_tables_fit_and_show_whole_numbers(name, columns, tmp_path):
     args = COMMANDS[name]
-    screen = _terminal(args, columns, tmp_path)
+    # stability and twist show every quantity the CSV carries with -v (by default the answer and the main ones)
+    screen = _terminal(args + (["-v"] if name in ("stability", "twist") else []), columns, tmp_path)
     assert "…" not in screen and "..." not in screen, screen
     widest = max(len(line.rstrip()) for line in screen.splitlines())
     assert widest <= columns, f"{name}: a line is {widest} columns wide on a {columns}-column terminal"
@@ -145,13 +155,15 @@ def test_terminal_tables_fit_and_show_whole_numbers(name, columns, tmp_path):
     elif command == "drift":
         checked = _check_rows(screen, keys, [(f"{r['range_yd']:.0f}", r) for r in doc["rows"]])
         assert checked >= 5 * len(doc["rows"])
-    elif command == "jump":
-        labels = [f"{r['wind_from_clock']:g} o'clock" for r in doc["rows"]]
-        checked = _check_rows(screen, keys, list(zip(labels, doc["rows"])))
-        offsets = screen.split("Vertical impact offset")[1].splitlines()
-        for r in doc["rows"]:
-            for o in r["offsets"]:
-                assert _appears_whole(o["vertical_in"], _row_line(offsets, f"{o['range_yd']:.0f}"))
+    elif command == "jump":  # a row per method, for the first wind: its jump and its offset at each range
+        lines, first = screen.splitlines(), doc["rows"][0]
+        checked = 0
+        for label, key in JUMP_ROWS.items():
+            line = _row_line(lines, label)
+            assert _appears_whole(first["vertical_mrad" if key == "coning" else f"{key}_mrad"], line), (label, line)
+            for o in first["offsets"]:
+                assert _appears_whole(o[f"{key}_in"], line), (label, o, line)
+                checked += 1
     elif command == "montecarlo":
         total = {**doc, "hit_pct": doc["hit_probability"] * 100}
         rows = [("all together", total)] + [
@@ -185,3 +197,24 @@ def test_chosen_columns_that_do_not_fit_are_named(tmp_path):
     screen = _terminal(["table", "--columns", "all"], 80, tmp_path)
     assert "left out to fit 80 columns:" in " ".join(screen.split()) and "…" not in screen
     assert "--columns" in screen and max(len(line) for line in screen.splitlines()) <= 80
+
+
+@pytest.mark.parametrize("name", ["jump", "drift", "stability", "twist"])
+def test_the_answer_fits_one_screen(name, tmp_path):
+    """The default output of each fits one 80 x 24 screen (issue 23 item 9), on a real terminal."""
+    screen = _terminal(COMMANDS[name], 80, tmp_path)
+    lines = screen.rstrip("\n").splitlines()
+    assert len(lines) <= 24, f"{name}: {len(lines)} lines at 80 columns:\n{screen}"
+
+
+def test_jump_opens_with_the_applied_jump(tmp_path):
+    """The first line of `coning jump --wind 10` holds the jump the tables apply, in mrad and the dial unit,
+    up or down, and its method (issue 23 item 9, issue 25 item 5)."""
+    doc = json.loads(_run(["jump", "--wind", "10", "--format", "json"]))
+    applied = doc["rows"][0]["applied_mrad"]
+    assert doc["applied_method"] == "mccoy" and applied == doc["rows"][0]["mccoy_mrad"]
+    first = _terminal(["jump", "--wind", "10"], 80, tmp_path).splitlines()[0]
+    assert first.startswith("jump applied (McCoy): ") and "down from 9 o'clock, up from 3" in first
+    assert f"{abs(applied):.4f} mrad" in first and "MOA" in first
+    other = _terminal(["jump", "--wind", "10", "--jump-method", "coning"], 80, tmp_path).splitlines()[0]
+    assert f"{abs(doc['rows'][0]['vertical_mrad']):.4f} mrad" in other and "coning theory" in other

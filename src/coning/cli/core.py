@@ -10,6 +10,7 @@ from ..profile import MAX_WIND
 from .common import (
     ColumnsOpt,
     FormatOpt,
+    JumpMethodOpt,
     ProfileArg,
     ScfOpt,
     SgOpt,
@@ -28,6 +29,9 @@ from .hunting import ComeUpsOpt, MinEnergyOpt, MinVelocityOpt, TargetAngleOpt, T
 from .hunting import options as hunting_options
 
 VIEW_DRIFT_ORDER = ("mpm", "scf", "paper", "litz")  # coning drift's columns: the physical one first
+VerboseOpt = Annotated[
+    bool, typer.Option("--verbose", "-v", help="Add the intermediates and what each method is to the answer.")
+]
 
 
 def register(app, profile_app) -> None:
@@ -95,9 +99,10 @@ def register(app, profile_app) -> None:
         fmt: FormatOpt = "table",
         columns: ColumnsOpt = None,
         sg: SgOpt = None,
+        verbose: VerboseOpt = False,
         overrides: dict = None,
     ):
-        """Gyroscopic stability, epicyclic rates and coning geometry of the bullet.
+        """Gyroscopic stability, epicyclic rates and coning geometry of the bullet: the verdict first.
 
         Example: coning stability --at 600yd --format json
         """
@@ -112,7 +117,7 @@ def register(app, profile_app) -> None:
         if not 0 < coning_angle < 90:
             raise UsageProblem(f"--coning-angle: expected degrees between 0 and 90, got {coning_angle!r}")
         st, row = solution.stability(prof, sg=sg, at_range=at_range, coning_angle=math.radians(coning_angle))
-        tab, doc = views.stability(st, row, prof, out)
+        tab, doc = views.stability(st, row, prof, out, verbose=verbose or fmt != "table")
         emit([tab], fmt, doc, columns)
 
     @app.command("twist")
@@ -128,9 +133,11 @@ def register(app, profile_app) -> None:
         fmt: FormatOpt = "table",
         columns: ColumnsOpt = None,
         sg: SgOpt = None,
+        verbose: VerboseOpt = False,
         overrides: dict = None,
     ):
-        """Twist for hyper-stable flight (paper Eq 93) beside Miller's and Greenhill's rules.
+        """The twist to choose (Miller's rule) first, then the twist for hyper-stable flight (paper Eq 93) and
+        Greenhill's rule.
 
         Example: coning twist --target-sg 1.5 --target-sg 3
         """
@@ -144,7 +151,7 @@ def register(app, profile_app) -> None:
             raise UsageProblem("--target-sg: expected finite values above 0")
         prof, out = load(profile, overrides, units)
         tr = solution.twist(prof, e=e, target_sgs=sgs, sg=sg)
-        tab, doc = views.twist(tr, prof, out)
+        tab, doc = views.twist(tr, prof, out, verbose=verbose or fmt != "table")
         emit([tab], fmt, doc, columns)
 
     @app.command("jump")
@@ -163,14 +170,20 @@ def register(app, profile_app) -> None:
         fmt: FormatOpt = "table",
         columns: ColumnsOpt = None,
         sg: SgOpt = None,
+        jump_method: JumpMethodOpt = None,
+        verbose: VerboseOpt = False,
         overrides: dict = None,
     ):
-        """Crosswind aerodynamic jump by the coning theory, its firing-point variant, McCoy and Litz.
+        """Crosswind aerodynamic jump: the one the range tables apply first, then the coning theory, its
+        firing-point variant, McCoy and Litz side by side.
 
         Example: coning jump --wind 10
         """
         from .. import solution
+        from .. import table as T
         from ..output import views
+
+        check_methods(jump_method, None)
 
         prof, out = load(profile, overrides, units)
         # the jump happens at the muzzle: the wind there (a wind zone from 0 replaces the plain wind)
@@ -190,7 +203,8 @@ def register(app, profile_app) -> None:
         ranges = parse_ranges(range_, out.system, default)
         st = solution.stability(prof, sg=sg)[0]
         results = [solution.jump(prof, speed, d, sg=sg, stab=st) for d in directions]
-        tabs, doc = views.jump(results, ranges, prof, out)
+        method = jump_method or prof.methods.jump_method or T.DEFAULT_JUMP_METHOD  # as table.corrections chooses
+        tabs, doc = views.jump(results, ranges, prof, out, method=method, verbose=verbose)
         emit(tabs, fmt, doc, columns)
 
     @app.command("drift")
@@ -206,6 +220,7 @@ def register(app, profile_app) -> None:
         fmt: FormatOpt = "table",
         columns: ColumnsOpt = None,
         sg: SgOpt = None,
+        verbose: VerboseOpt = False,
         overrides: dict = None,
     ):
         """Yaw of repose and spin drift from the bore line: the modified point mass, the ScF, the paper's Eqs
@@ -214,6 +229,7 @@ def register(app, profile_app) -> None:
         Example: coning drift m118lr-175 --method mpm --range 1000 --format json
         """
         from .. import solution
+        from .. import table as T
         from ..output import views
 
         check_choice(method, (*VIEW_DRIFT_ORDER, *solution.DRIFT_METHOD_ALIASES, "all"), "--method")
@@ -223,7 +239,8 @@ def register(app, profile_app) -> None:
         chosen = scf_choice if scf_choice is not None else prof.methods.scf
         dr = solution.drift(prof, ranges, sg=sg, scf=chosen if chosen is not None else "mpm")
         methods = list(VIEW_DRIFT_ORDER) if method == "all" else [solution.drift_method_name(method)]
-        tabs, doc = views.drift(dr, prof, out, methods)
+        applied = solution.drift_method_name(prof.methods.drift_method or T.DEFAULT_DRIFT_METHOD)
+        tabs, doc = views.drift(dr, prof, out, methods, applied=applied, verbose=verbose or fmt != "table")
         emit(tabs, fmt, doc, columns)
 
     # --- profiles ---------------------------------------------------------------------------------

@@ -419,7 +419,25 @@ def _fmt_num(v: float) -> str:
     return f"{v:.{min(digits, 6)}f}"
 
 
-def stability(st, row, profile, out: Out) -> tuple[Tabular, dict]:
+# ``coning stability``'s rows shown without -v/--verbose: the answer and what a shooter acts on
+STABILITY_BRIEF = (
+    "velocity",
+    "Mach",
+    "Sg",
+    "Sg (Miller)",
+    "stability ratio R = f1/f2",
+    "f1 (fast, nutation)",
+    "f2 (slow, coning)",
+    "cone apex distance D",
+    "Sd (dynamic stability)",
+    "λ1 (fast damping)",
+    "λ2 (slow damping)",
+)
+
+
+def stability(st, row, profile, out: Out, verbose: bool = True) -> tuple[Tabular, dict]:
+    """``coning stability``: the verdict first, then the quantities (``verbose``: every one, with the
+    coefficients; else those of ``STABILITY_BRIEF``)."""
     c = st.coefficients
     src = st.sources
     b = profile.bullet
@@ -466,13 +484,18 @@ def stability(st, row, profile, out: Out) -> tuple[Tabular, dict]:
         ]
     else:
         items.append(("Sd (dynamic stability)", "-", "", "needs [bullet.aero] cmq_cmad and cmpa"))
-    foot = [
-        f"verdict: {st.verdict}",
-        "D uses the linear-theory ω2; the paper's '1.25 in' and its Eq 96 do not reproduce from its own "
-        "inputs (docs/physics.md §3).",
-    ]
-    foot += drag_notes(profile, None if row is None else row.mach)
-    tab = _kv(f"Stability of {b.name} at the {where}", items, foot)
+    foot = drag_notes(profile, None if row is None else row.mach)
+    if verbose:
+        foot.append(
+            "D uses the linear-theory ω2; the paper's '1.25 in' and its Eq 96 do not reproduce from its own "
+            "inputs (docs/physics.md §3)."
+        )
+    else:
+        items = [i for i in items if i[0] in STABILITY_BRIEF]
+        foot.append("-v/--verbose: every quantity, with the coefficients and their sources")
+    tab = _kv(
+        f"Sg {st.sg:.3f}: {st.verdict}", items, foot, subtitle=[f"{b.name} at {'the ' if row is None else ''}{where}"]
+    )
     coning_key = out.key("small", "coning_radius")
     doc = {
         "profile": profile.name,
@@ -520,7 +543,9 @@ def stability(st, row, profile, out: Out) -> tuple[Tabular, dict]:
     return tab, doc
 
 
-def twist(tr, profile, out: Out) -> tuple[Tabular, dict]:
+def twist(tr, profile, out: Out, verbose: bool = True) -> tuple[Tabular, dict]:
+    """``coning twist``: the recommended twist first, then the twists compared (``verbose``: with the
+    coefficients, the sources and the practical limits spelled out)."""
     from ..twist import FASTEST_RIFLING_CAL
 
     b = profile.bullet
@@ -595,7 +620,33 @@ def twist(tr, profile, out: Out) -> tuple[Tabular, dict]:
         foot.append("the hyper-stable twist is the paper's theory, not a twist to order: use Miller's twists")
     foot += [f"warning: {w}" for w in tr.warnings()]
     foot += drag_notes(profile)
-    tab = _kv(f"Twist for {b.name} at {out('velocity', tr.muzzle_velocity):.0f} {out.unit('velocity')}", items, foot)
+    rec = items[0][1]
+    head = f"recommended twist {rec} (Miller, {span}); yours: Sg {tr.sg_current:.3f}"
+    sub = [f"{b.name} at {out('velocity', tr.muzzle_velocity):.0f} {out.unit('velocity')}"]
+    if not verbose:
+        rpm = lambda t: f"{tr.spin(t) * 60:,.0f} rpm"  # noqa: E731
+        items = [
+            (items[0][0], items[0][1], items[0][2], "Miller's rule"),
+            (
+                "current twist",
+                per_turn(tr.current),
+                f"{tr.current / d:.2f} cal",
+                f"Sg {tr.sg_current:.3f}, {rpm(tr.current)}",
+            ),
+            *((f"Miller twist for Sg {sg:g}", per_turn(t), f"{t / d:.2f} cal", rpm(t)) for sg, t in tr.miller),
+            (
+                "hyper-stable (Eq 93)",
+                per_turn(tr.hyper_stable),
+                f"{tr.hyper_stable_cal:.2f} cal",
+                "impractical" if why else "possible in a barrel",
+            ),
+            ("Greenhill twist", per_turn(tr.greenhill), f"{tr.greenhill / d:.2f} cal", "150/L"),
+        ]
+        foot = [f"warning: {w}" for w in tr.warnings()] + drag_notes(profile)
+        if why:
+            foot.append("the hyper-stable twist is the paper's theory, not a twist to order: use Miller's twists")
+        foot.append("-v/--verbose: the coefficients, the sources and the practical limits")
+    tab = _kv(head, items, foot, subtitle=sub)
     doc = {
         "profile": profile.name,
         "units": out.system,
@@ -680,24 +731,144 @@ def no_crosswind(results, profile, out: Out) -> tuple[list[Tabular], dict]:
     return [tab], doc
 
 
-def jump(results, ranges, profile, out: Out) -> tuple[list[Tabular], dict]:
+JUMP_LABELS = {  # coning jump's method names, the applied one first in its table
+    "mccoy": "McCoy",
+    "coning": "coning theory",
+    "firing-point": "firing-point",
+    "mccoy-adjusted": "McCoy+CD",
+    "litz": "Litz",
+}
+
+
+def _up_down(angle: float) -> str:
+    return "up" if angle > 0 else "down"
+
+
+def jump_headline(results, method: str, profile, out: Out) -> str:
+    """The one line ``coning jump`` opens with: the jump the tables apply, in mrad and the dial unit, up or
+    down, and the method."""
+    dial = dial_unit(profile, out)
+    label = JUMP_LABELS[method]
+    first = results[0]
+    angle = first.angle(method)
+    if math.isnan(angle):
+        return f"jump the tables apply ({label}): none, {first.firing_point_note}"
+    in_dial = moa(angle) if dial == "moa" else mil(angle)
+    size = f"{fixed(abs(angle) * 1e3, 4)} mrad = {fixed(abs(in_dial), 2 if dial == 'moa' else 3)} {ANGLE_LABEL[dial]}"
+    sides = f"{_up_down(angle)} from {clock_text(first.wind_from)}"
+    for jr in results[1:]:
+        a = jr.angle(method)
+        clock = clock_text(jr.wind_from).removesuffix(" o'clock")
+        if abs(abs(a) - abs(angle)) <= 5e-7:
+            sides += f", {_up_down(a)} from {clock}"
+        else:
+            sides += f"; {fixed(abs(a) * 1e3, 4)} mrad {_up_down(a)} from {clock}"
+    return f"jump applied ({label}): {size} {sides}"
+
+
+def jump(results, ranges, profile, out: Out, method: str = "mccoy", verbose: bool = False):
+    """``coning jump``: one line with the jump the tables apply (``method``), then every method side by side with
+    its vertical impact offsets (the applied one first); ``verbose`` adds the intermediates and explanations."""
     from ..jump import impact_offset
+    from ..solution import JUMP_DETAILS
 
     if all(abs(jr.crosswind) < NO_CROSSWIND for jr in results):
         return no_crosswind(results, profile, out)
     est = out("range", ESTABLISHMENT_DISTANCE)
-    tabs = []
-    rows_doc = []
+    ru, du = out.unit("range"), out.unit("drop")
     sign_note = (
         "right-hand twist: a wind from the left jumps the bullet down, from the right up"
         if profile.rifle.twist_sign > 0
         else "left-hand twist: a wind from the left jumps the bullet up, from the right down"
     )
+    methods = [method, *(m for m in JUMP_LABELS if m != method)]
+    headline = jump_headline(results, method, profile, out)
+    first = results[0]
+
+    def finite(v: float) -> float | None:
+        return None if math.isnan(v) else v
+
+    # the methods compared, for the first wind (the others mirror it: every method is linear in the crosswind)
+    cols = [
+        Column("method", "method", None, "left", priority=LABEL),
+        Column("vertical_mrad", "mrad", 4),
+        Column("vertical_moa", "MOA", 3),
+    ]
+    at = [f"offset_{out('range', r):.0f}{ru}_{du}" for r in ranges]
+    cols += [
+        Column(key, f"{out('range', r):.0f} {ru} {du}", 2, priority=CORE if k < 5 else k - 4)
+        for k, (key, r) in enumerate(zip(at, ranges))
+    ]
+    rows = []
+    for m in methods:
+        a = finite(first.angle(m))
+        row = {
+            "method": JUMP_LABELS[m] + (" (applied)" if m == method else ""),
+            "vertical_mrad": a * 1e3 if a is not None else None,
+            "vertical_moa": moa(a) if a is not None else None,
+        }
+        for key, r in zip(at, ranges):
+            row[key] = out("drop", impact_offset(a, r)) if a is not None else None
+        rows.append(row)
+    readings = [wind_reading(jr.wind_speed, jr.wind_from, out) for jr in results]
+    mirrored = len(results) > 1
+    sub = [
+        f"wind {readings[0]}"
+        + (
+            f"; from {', '.join(clock_text(jr.wind_from) for jr in results[1:])} every value flips sign"
+            if mirrored
+            else ""
+        )
+    ]
+    foot = [
+        f"{sign_note}; offset = jump x (range - {est:.0f} {ru}), positive = up",
+    ]
+    warnings = list(dict.fromkeys(w for w in (jr.window_warning for jr in results) if w))
+    if first.firing_point is None:
+        foot.append(f"firing-point: {first.firing_point_note}")
+    st = first.stability
+    cj = first.coning
+    more = [
+        f"applied: {JUMP_DETAILS[method]}; coning's tables and cards apply it ([corrections] jump_method, "
+        "--jump-method)",
+        f"intermediates: γ0 = W/V per row; R {st.ratio:.4f}, N {cj.cycles}, T_N {st.tn * 1e3:.4f} ms, "
+        f"q·S {out('force', st.qs):.4f} {out.label('force')}, "
+        f"Sg {st.sg:.4f} ({st.sg_source})",
+        "per row: "
+        + "; ".join(
+            f"{clock_text(r.wind_from)}: γ0 {r.coning.gamma0 * 1e3:.4f} mrad, mean vertical "
+            f"yaw {r.coning.mean_vertical_yaw * 1e3:.4f} mrad, impulse "
+            + f"{out('force', r.coning.impulse):.4e} {out.label('force')}·s"
+            for r in results
+        ),
+        f"the horizontal jump is transient (cancelled by ~{2 * est:.0f} {ru}) and is never applied "
+        "to long-range impact",
+        f"firing-point variant: {first.firing_point_note}",
+        "n: Eq 33's relative nutation cycles, N = floor((R - 1)/4) + 1; the coning jump is proportional to it",
+        "McCoy: MEB Eq 12.98 with CLα, what the 6-DoF measures and the range tables apply by default; "
+        "McCoy+CD counts the drag twice (the axial force tilted with the axis cancels it)",
+    ]
+    foot += [f"warning: {w}" for w in warnings]
+    foot += drag_notes(profile)
+    if verbose:
+        foot += more
+    else:
+        foot.append("-v/--verbose: the intermediates, each wind's row and what each method is")
+    tabs = [
+        Tabular(
+            title=headline,
+            columns=cols,
+            rows=rows,
+            subtitle=sub,
+            footer=foot,
+            essential=[],
+        )
+    ]
+    rows_doc = []
     summary_cols = [
         Column("wind_from", "wind from", None, "left", priority=LABEL),
         Column(out.key("wind", "crosswind"), f"crosswind {out.unit('wind')}", 2),
         Column("vertical_mrad", "coning mrad", 4),
-        Column("vertical_moa", "coning MOA", 4),
         Column("coning_window_n", "n", 0, priority=3),
         Column("horizontal_mrad", "horizontal mrad", 4, priority=2),
         Column("firing_point_mrad", "firing-point mrad", 4),
@@ -706,22 +877,32 @@ def jump(results, ranges, profile, out: Out) -> tuple[list[Tabular], dict]:
         Column("litz_mrad", "Litz mrad", 4),
     ]
     srows = []
+    offset_keys = {m: out.key("drop", m.replace("-", "_")) for m in JUMP_LABELS}
     for jr in results:
         cj = jr.coning
         fp = jr.firing_point.vertical if jr.firing_point else None
-        offsets = [
-            {
+        applied = finite(jr.angle(method))
+        offsets = []
+        for r in ranges:
+            o = {
                 out.key("range", "range"): clean(out("range", r), 3),
-                out.key("drop", "vertical"): clean(out("drop", impact_offset(cj.vertical, r)), 4),
+                out.key("drop", "vertical"): clean(out("drop", impact_offset(applied, r)), 4)
+                if applied is not None
+                else None,
             }
-            for r in ranges
-        ]
+            for m, key in offset_keys.items():
+                a = finite(jr.angle(m))
+                o[key] = clean(out("drop", impact_offset(a, r)), 4) if a is not None else None
+            offsets.append(o)
         row = {
             "wind_from_clock": clean(U.clock_of(jr.wind_from), 3),
             "wind_from_deg": clean(math.degrees(jr.wind_from) % 360, 3),
             out.key("wind", "wind_speed"): clean(out("wind", jr.wind_speed), 4),
             "crosswind_mph": clean(U.to(jr.crosswind, "mph", "velocity"), 4),
             "crosswind_mps": clean(jr.crosswind, 4),
+            "applied_mrad": clean(applied * 1e3, 5) if applied is not None else None,
+            "applied_moa": clean(moa(applied), 5) if applied is not None else None,
+            "applied_mil": clean(mil(applied), 5) if applied is not None else None,
             "vertical_mrad": clean(cj.vertical * 1e3, 5),
             "vertical_moa": clean(moa(cj.vertical), 5),
             "horizontal_mrad": clean(cj.horizontal * 1e3, 5),
@@ -746,85 +927,38 @@ def jump(results, ranges, profile, out: Out) -> tuple[list[Tabular], dict]:
             "offsets": offsets,
         }
         rows_doc.append(row)
-        sr = {
-            "wind_from": clock_text(jr.wind_from),
-            out.key("wind", "crosswind"): out("wind", jr.crosswind),
-            "vertical_mrad": cj.vertical * 1e3,
-            "vertical_moa": moa(cj.vertical),
-            "coning_window_n": float(jr.coning_window_n),
-            "horizontal_mrad": cj.horizontal * 1e3,
-            "firing_point_mrad": fp * 1e3 if fp is not None else None,
-            "mccoy_mrad": jr.mccoy * 1e3,
-            "mccoy_adjusted_mrad": jr.mccoy_adjusted * 1e3,
-            "litz_mrad": jr.litz * 1e3,
-        }
-        srows.append(sr)
-    st = results[0].stability
-    first = results[0].coning
-    foot = [
-        sign_note,
-        f"intermediates: γ0 = W/V per row; R {st.ratio:.4f}, N {first.cycles}, T_N {st.tn * 1e3:.4f} ms, "
-        f"q·S {out('force', st.qs):.4f} {out.label('force')}, "
-        f"Sg {st.sg:.4f} ({st.sg_source})",
-        "per row: "
-        + "; ".join(
-            f"{clock_text(r.wind_from)}: γ0 {r.coning.gamma0 * 1e3:.4f} mrad, mean vertical "
-            f"yaw {r.coning.mean_vertical_yaw * 1e3:.4f} mrad, impulse "
-            + f"{out('force', r.coning.impulse):.4e} {out.label('force')}·s"
-            for r in results
-        ),
-        f"offsets: coning-theory jump x (range - {est:.0f} {out.unit('range')} establishment distance), positive = up",
-        f"the horizontal jump is transient (cancelled by ~{2 * est:.0f} {out.unit('range')}) and is never applied "
-        "to long-range impact",
-        f"firing-point variant: {results[0].firing_point_note}",
-        "n: Eq 33's relative nutation cycles, N = floor((R - 1)/4) + 1; the coning jump is proportional to it",
-        "McCoy: MEB Eq 12.98 with CLα, what the 6-DoF measures and the range tables apply by default; "
-        "McCoy+CD counts the drag twice (the axial force tilted with the axis cancels it)",
-    ]
-    warnings = list(dict.fromkeys(w for w in (jr.window_warning for jr in results) if w))
-    foot += [f"warning: {w}" for w in warnings]
-    foot += drag_notes(profile)
-    readings = [wind_reading(jr.wind_speed, jr.wind_from, out) for jr in results]
-    tabs.append(
-        Tabular(
-            title=f"Crosswind aerodynamic jump: {profile.bullet.name}, "
-            f"{out('velocity', profile.rifle.muzzle_velocity):.0f} {out.unit('velocity')}",
-            columns=summary_cols,
-            rows=srows,
-            footer=foot,
-            subtitle=["wind " + "; or ".join(readings)],
+        srows.append(
+            {
+                "wind_from": clock_text(jr.wind_from),
+                out.key("wind", "crosswind"): out("wind", jr.crosswind),
+                "vertical_mrad": cj.vertical * 1e3,
+                "coning_window_n": float(jr.coning_window_n),
+                "horizontal_mrad": cj.horizontal * 1e3,
+                "firing_point_mrad": fp * 1e3 if fp is not None else None,
+                "mccoy_mrad": jr.mccoy * 1e3,
+                "mccoy_adjusted_mrad": jr.mccoy_adjusted * 1e3,
+                "litz_mrad": jr.litz * 1e3,
+            }
         )
-    )
-    off_cols = [Column(out.key("range", "range"), f"range {out.unit('range')}", 0, json_digits=3, priority=LABEL)]
-    off_cols += [
-        Column(f"from_{k}", f"from {clock_text(jr.wind_from)} {out.unit('drop')}", 2) for k, jr in enumerate(results)
-    ]
-    off_rows = [
-        {
-            out.key("range", "range"): out("range", r),
-            **{f"from_{k}": out("drop", impact_offset(jr.coning.vertical, r)) for k, jr in enumerate(results)},
-        }
-        for r in ranges
-    ]
-    tabs.append(
-        Tabular(
-            title="Vertical impact offset of the coning-theory jump (positive = up)", columns=off_cols, rows=off_rows
-        )
-    )
+    if verbose:
+        tabs.append(Tabular(title="Each wind: every method, mrad (positive = up)", columns=summary_cols, rows=srows))
     doc = {
         "profile": profile.name,
         "units": out.system,
         "crosswind": True,
+        "summary": headline,
+        "applied_method": method,
+        "applied_detail": JUMP_DETAILS[method],
         "twist": "right" if profile.rifle.twist_sign > 0 else "left",
         "sign_convention": sign_note,
         "sg": clean(st.sg, 4),
         "sg_source": st.sg_source,
         "R": clean(st.ratio, 4),
-        "N": first.cycles,
+        "N": first.coning.cycles,
         "tn_ms": clean(st.tn * 1e3, 4),
         "qs_lb": clean(st.qs / U.LBF, 4),
         out.key("range", "establishment_distance"): clean(est, 3),
-        "firing_point_note": results[0].firing_point_note,
+        "firing_point_note": first.firing_point_note,
         "warnings": warnings,
         "sources": st.sources,
         "rows": rows_doc,
@@ -836,7 +970,28 @@ DRIFT_LABELS = {"mpm": "MPM", "scf": "ScF", "paper": "paper", "litz": "Litz"}
 DRIFT_KEYS = {"mpm": "spin_drift_mpm", "scf": "spin_drift", "paper": "spin_drift_paper", "litz": "spin_drift_litz"}
 
 
-def drift(dr, profile, out: Out, methods: list[str]) -> tuple[list[Tabular], dict]:
+def drift_headline(dr, profile, out: Out, method: str) -> str:
+    """``coning drift``'s first line: the spin drift at the last range by the method the tables apply."""
+    if not dr.rows:
+        return f"Spin drift: {profile.bullet.name}"
+    last = dr.rows[-1]
+    v = dr.value(last, method)
+    where = f"at {out('range', last.range):.0f} {out.unit('range')}"
+    if v is None:
+        return f"spin drift {where}: not available by {DRIFT_LABELS[method]}, the method the tables apply"
+    dial = dial_unit(profile, out)
+    ang = math.atan2(v, last.range) if last.range > 0 else 0.0
+    in_dial = moa(ang) if dial == "moa" else mil(ang)
+    side = "right" if v > 0 else "left"
+    return (
+        f"spin drift {where} ({DRIFT_LABELS[method]}, as applied): {fixed(abs(out('drop', v)), 2)} "
+        f"{out.unit('drop')} = {fixed(abs(in_dial), 2 if dial == 'moa' else 3)} {ANGLE_LABEL[dial]} {side} of the bore"
+    )
+
+
+def drift(
+    dr, profile, out: Out, methods: list[str], applied: str = "scf", verbose: bool = True
+) -> tuple[list[Tabular], dict]:
     """``coning drift``: each method's drift from the bore line (``spin_drift_*``), the paper's Eq 47 ratio
     along the MPM flight (``scf_local``) and the yaws of repose. ``spin_drift_coning`` repeats
     ``spin_drift_paper`` under the method's old name."""
@@ -910,8 +1065,22 @@ def drift(dr, profile, out: Out, methods: list[str]) -> tuple[list[Tabular], dic
     ]
     if dr.drag_note:
         foot.append(dr.drag_note)
-    tabs = [Tabular(title=f"Spin drift: {profile.bullet.name}", columns=cols, rows=rows, footer=foot)]
-    if fp:
+    if not verbose:
+        foot = [
+            "positive = right; from the bore line (a table references it to the zero)",
+            *([dr.drag_note] if dr.drag_note else []),
+            "-v/--verbose: each method explained, the ScF fit, the firing-point intermediates",
+        ]
+    tabs = [
+        Tabular(
+            title=drift_headline(dr, profile, out, applied),
+            columns=cols,
+            rows=rows,
+            footer=foot,
+            subtitle=[f"Spin drift: {profile.bullet.name}"],
+        )
+    ]
+    if fp and verbose:
         items = [
             ("t_ss (to Mach 1.2)", fp.t_ss, "s", "point-mass solver"),
             ("V_T", out("velocity", fp.v_t), out.unit("velocity"), "Mach 1.2"),
