@@ -223,3 +223,69 @@ def test_profile_new_with_sierra_bands(run, tmp_path):
         assert prof.bullet.bc == pytest.approx(bc_si(0.505), rel=1e-12)
         assert '# [bullet] bc_bands = [{ bc = 0.505, above = "2800 ft/s" }' in text
         assert "bc_atmosphere" in err
+
+
+# --- a trued profile out to a7p, and profile new --from it (issue 23 item 5) -------------------------------
+
+
+def _trued(run, tmp_path, drag: bool = True) -> str:
+    """The 6.5 Creedmoor trued to 9.50 mil at 1000 yd (its box MV 2710 ft/s gives 9.16) and, with ``drag``, to
+    23.00 mil at 1600 yd."""
+    path = tmp_path / "trued.toml"
+    assert run("profile", "new", "trued", "--from", "6.5cm-140-eldm", "--out", path)[0] == 0
+    assert run("true", "mv", path, "--at", "1000yd", "--observed", "9.5mil", "--write")[0] == 0
+    if drag:
+        code, _, err = run("true", "drag", path, "--at", "1600yd", "--observed", "23.0mil", "--write", "--force")
+        assert code == 0, err
+    return str(path)
+
+
+def _come_ups(run, profile, ranges="1000,1600") -> list[float]:
+    code, out, err = run("table", profile, "--range", ranges, "--format", "json")
+    assert code == 0, err
+    return [r["elevation_mil"] for r in json.loads(out)["rows"]]
+
+
+def test_export_of_a_trued_profile_carries_its_muzzle_velocity_and_drag(run, tmp_path):
+    trued = _trued(run, tmp_path)
+    code, _, err = run("profile", "export", trued, "--out", "t.a7p")
+    assert code == 0, err
+    p = a7p.decode((tmp_path / "t.a7p").read_bytes())
+    doc = tomllib.loads((tmp_path / "trued.toml").read_text())
+    assert p.c_muzzle_velocity / 10 == pytest.approx(P.parse_profile(doc, trued).truing.muzzle_velocity, abs=0.05)
+    assert p.c_muzzle_velocity / 10 < 810  # not the box 2710 ft/s (826 m/s)
+    assert a7p.BC_TYPES[p.bc_type] == "CUSTOM" and "truing.drag_scale: the trued drag written as a CD table" in err
+    assert "truing.muzzle_velocity" not in err.split("not carried")[-1]  # carried, so not listed as left out
+    assert run("profile", "import", "t.a7p", "back", "--out", "back.toml")[0] == 0
+    # the device's holds are coning's trued ones, within the format's steps (0.1 m/s, 1 mm of sight height)
+    assert _come_ups(run, "back.toml") == pytest.approx(_come_ups(run, trued), abs=0.02)
+    assert _come_ups(run, "back.toml")[0] == pytest.approx(9.50, abs=0.02)
+
+
+def test_export_warns_once_of_what_changes_the_holds_and_is_not_carried(run, tmp_path):
+    trued = _trued(run, tmp_path, drag=False)
+    text = (tmp_path / "trued.toml").read_text().replace('method = "mv"\n', 'method = "mv"\nsight_scale = 1.02\n')
+    (tmp_path / "trued.toml").write_text(text)
+    code, _, err = run("profile", "export", trued, "--out", "t.a7p")
+    assert code == 0, err
+    warnings = [line for line in err.splitlines() if line.startswith("coning: warning:")]
+    assert len(warnings) == 1 and "truing.sight_scale" in warnings[0] and "change the holds" in warnings[0]
+    code, _, err = run("-q", "profile", "export", "paper-308-168", "--out", "p.a7p")
+    assert code == 0 and err.count("\n") == 1 and "bullet.aero" in err and "spin drift and jump" in err
+    code, _, err = run("profile", "export", "m118lr-175", "--out", "m.a7p")
+    assert code == 0 and "warning" not in err
+
+
+def test_profile_new_from_a_trued_profile_drops_its_truing(run, tmp_path):
+    trued = _trued(run, tmp_path, drag=False)
+    code, _, err = run(
+        "profile", "new", "n", "--from", trued, "--set", "rifle.muzzle_velocity=2800 ft/s", "--out", "n.toml"
+    )
+    assert code == 0, err
+    assert "dropped [truing]" in err and "--keep-truing" in err
+    assert "truing" not in tomllib.loads((tmp_path / "n.toml").read_text())
+    code, out, _ = run("profile", "show", "n.toml", "--format", "json")
+    assert P.load(str(tmp_path / "n.toml")).rifle.muzzle_velocity == pytest.approx(2800 * 0.3048)
+    code, _, err = run("profile", "new", "k", "--from", trued, "--keep-truing", "--out", "k.toml")
+    assert code == 0 and "dropped [truing]" not in err
+    assert "muzzle_velocity" in tomllib.loads((tmp_path / "k.toml").read_text())["truing"]

@@ -21,8 +21,9 @@ from dataclasses import fields as dc_fields
 from . import protowire as W
 from . import units as U
 from .atmosphere import icao
-from .drag import STANDARD_MODELS, standard_table
+from .drag import STANDARD_MODELS, interpolator, modulated, standard_table
 from .errors import InputError
+from .model import Truing
 from .records import dataclass
 
 CHECKSUM_CHARS = 32
@@ -512,8 +513,44 @@ def _fit(value: float, scale: int, key: str, unit: str, notes: list[str]) -> int
     return n
 
 
+# Keys that change coning's holds and that an a7p file cannot carry, with what they do (the export warns).
+HOLD_KEYS = {
+    "truing.sight_scale": "the tall-target scale of every dial value",
+    "truing.drag_scale": "the trued drag (with BC bands the format cannot scale it)",
+    "rifle.mv_table": "the muzzle velocity by powder temperature",
+    "zero.offset_up": "the zero's point-of-impact offset",
+    "zero.offset_right": "the zero's point-of-impact offset",
+    "bullet.aero": "coning's spin drift and jump (the device computes its own)",
+    "bullet.inertia": "coning's spin drift and jump (the device computes its own)",
+    "corrections.jump_method": "the jump method",
+    "corrections.drift_method": "the spin-drift method",
+    "corrections.scf": "the spin-drift factor",
+}
+
+
+@dataclass(frozen=True)
+class Export:
+    """An a7p profile made from a TOML one: ``notes`` on what the format could not carry or rounded, and
+    ``holds``, the keys among them that change coning's holds (``keys: what they do``)."""
+
+    profile: A7pProfile
+    notes: tuple[str, ...]
+    holds: tuple[str, ...]
+
+
 def from_profile_dict(data: dict) -> tuple[A7pProfile, list[str]]:
-    """The a7p profile for a TOML profile table, and notes on what the format could not carry.
+    """The a7p profile for a TOML profile table (its [truing] not applied), and the notes of ``export``."""
+    e = export(data, None)
+    return e.profile, list(e.notes)
+
+
+def export(data: dict, truing: Truing | None) -> Export:
+    """The a7p profile for a TOML profile table, notes on what the format could not carry, and the keys
+    among them that change the holds.
+
+    ``truing`` (the parsed [truing], SI) is applied: its muzzle velocity is written as the file's, at the
+    powder temperature it was trued at (``Truing.powder_temperature``), and its drag scale multiplies the
+    drag, written as a CD table (``_scaled_drag``); its sight scale has no field and is a hold warning.
 
     Distances are the profile's [table] ranges if it has them, else 25, 50, 75 m and 100 to 1000 m by
     50 m, with the zero range added; the device switches are four unused presets; coefficient rows run
@@ -541,9 +578,26 @@ def from_profile_dict(data: dict) -> tuple[A7pProfile, list[str]]:
     p.short_name_bot = f"{weight_gr:.0f}gr"[:MAX_SHORT_NAME]
     p.caliber = p.short_name_top
     _coefficients(b, p, weight_gr, diameter_in, notes)
+    carried: set[str] = set()
+    if truing is not None and truing.drag_scale:
+        if _scaled_drag(b, p, weight_gr, diameter_in, truing.drag_scale, notes):
+            carried.add("truing.drag_scale")
 
     mv = _required(rf, "muzzle_velocity", "rifle", "velocity", "m/s")
-    p.c_muzzle_velocity = _fit(mv, 10, "rifle.muzzle_velocity", "m/s", notes)
+    is_trued = truing is not None and truing.muzzle_velocity is not None
+    p.c_muzzle_velocity = _fit(mv, 10, "rifle.muzzle_velocity", "m/s", [] if is_trued else notes)
+    trued_t = None
+    if truing is not None and truing.muzzle_velocity is not None:
+        trued = truing.muzzle_velocity
+        p.c_muzzle_velocity = _fit(trued, 10, "truing.muzzle_velocity", "m/s", notes)
+        carried.add("truing.muzzle_velocity")
+        trued_t = truing.powder_temperature
+        notes.append(
+            f"truing.muzzle_velocity: the trued {trued:.1f} m/s is written as the muzzle velocity "
+            f"(rifle.muzzle_velocity {mv:.1f} m/s is not)"
+            + (f", at the powder temperature it was trued at ({trued_t - 273.15:.0f} degC)" if trued_t else "")
+        )
+        mv = trued
     p.r_twist = _fit(_required(rf, "twist", "rifle", "length", "in"), 100, "rifle.twist", "in", notes)
     td = str(rf.get("twist_direction", "right")).lower()
     if td not in ("right", "rh", "r", "left", "lh", "l"):
@@ -574,6 +628,8 @@ def from_profile_dict(data: dict) -> tuple[A7pProfile, list[str]]:
         powder_key = "rifle.powder_temperature"
     p.c_zero_p_temperature = _fit(air_t if powder_t is None else powder_t, 1, powder_key, "degC", notes)
     mv_t = _quantity(rf, "mv_temperature", "rifle", "temperature", "degC")
+    if trued_t is not None:  # the trued muzzle velocity holds at the truing's powder temperature
+        mv_t = trued_t - 273.15
     p.c_zero_temperature = (
         p.c_zero_p_temperature if mv_t is None else _fit(mv_t, 1, "rifle.mv_temperature", "degC", notes)
     )
@@ -594,11 +650,47 @@ def from_profile_dict(data: dict) -> tuple[A7pProfile, list[str]]:
     p.switches = [Switch(c_idx=UNUSED_SWITCH, zoom=1, distance=d * 100) for d in DEFAULT_SWITCH_DISTANCES_M]
 
     exported = _EXPORTED if z is not None else _EXPORTED | {f"atmosphere.{k}" for k in _ZERO_AIR}
+    exported = exported | carried | ({"truing.method", "truing.date", "truing.observations"} if carried else set())
     left = [k for k in _dotted_keys(data) if k not in exported]
+    if truing is not None and truing.sight_scale != 1.0 and "truing.sight_scale" not in left:
+        left.append("truing.sight_scale")
     if left:
         notes.append("not carried (the format has no field for them): " + ", ".join(left))
+    by_effect: dict[str, list[str]] = {}
+    for k in left:
+        if k in HOLD_KEYS:
+            by_effect.setdefault(HOLD_KEYS[k], []).append(k)
+    holds = tuple(f"{', '.join(keys)}: {effect}" for effect, keys in by_effect.items())
     check(p, writing=True)
-    return p, notes
+    return Export(p, tuple(notes), holds)
+
+
+def _scaled_drag(b: dict, p: A7pProfile, weight_gr: float, diameter_in: float, knots, notes: list[str]) -> bool:
+    """Multiply the drag ``_coefficients`` wrote by a [truing] drag scale ((Mach, factor), piecewise linear,
+    constant beyond the ends: ``drag.modulated``), as a CD table: a custom table point by point, a single G1/G7
+    BC as its standard function times the form factor i = (W/d^2)/BC. BC bands cannot be scaled (False)."""
+    factor = modulated(lambda mach: 1.0, 0.0, (), knots)
+    model = str(b.get("drag_model", "")).upper()
+    if BC_TYPES[p.bc_type] == "CUSTOM":
+        rows = _rows_used(p)
+        machs, cds = [r.mv / 10000 for r in rows], [r.bc_cd / 10000 for r in rows]
+    elif len(p.coef_rows) == 1 and model in ("G1", "G7"):
+        form = (weight_gr / 7000.0 / diameter_in**2) / (p.coef_rows[0].bc_cd / 10000)
+        machs, cds = (list(v) for v in standard_table(model))
+        cds = [form * c for c in cds]
+    else:
+        return False
+    order = sorted(zip(machs, cds))
+    machs, cds = [m for m, _ in order], [c for _, c in order]
+    cd = interpolator(machs, cds)
+    inside = [m for m, _ in knots if machs[0] < m < machs[-1] and all(abs(m - x) > 1e-4 for x in machs)]
+    points = sorted(set(machs) | set(inside))
+    _cd_rows(p, points, [cd(m) * factor(m) for m in points], "truing.drag_scale")
+    notes.append(
+        f"truing.drag_scale: the trued drag written as a CD table of {len(points)} points (the drag "
+        f"{'table' if model == 'CUSTOM' else f'{model} x the form factor'} times the scale)"
+    )
+    return True
 
 
 def _dotted_keys(data: dict) -> list[str]:

@@ -225,6 +225,18 @@ class Truing:
     def empty(self) -> bool:
         return self.muzzle_velocity is None and not self.drag_scale and self.sight_scale == 1.0
 
+    @property
+    def powder_temperature(self) -> float | None:
+        """The powder temperature the trued muzzle velocity holds at (K): the mean of its observations' (the
+        powder taken at the air's where none is recorded); None when no observation records one."""
+        temps = [
+            o.conditions.get("powder_temperature", o.conditions.get("temperature"))
+            for o in self.observations
+            if o.used_for in ("mv", "fit", "mv+drag", "")
+        ]
+        temps = [t for t in temps if t is not None]
+        return sum(temps) / len(temps) if temps else None
+
 
 @dataclass(frozen=True)
 class Profile:

@@ -1243,18 +1243,12 @@ def _trued_velocity(
     """
     trued = truing.muzzle_velocity
     modelled = powder is not None and (powder.table or powder.sensitivity or powder.relative)
-    temps = [
-        o.conditions.get("powder_temperature", o.conditions.get("temperature"))
-        for o in truing.observations
-        if o.used_for in ("mv", "fit", "mv+drag", "")
-    ]
-    temps = [t for t in temps if t is not None]
-    if not modelled or now is None or not temps:
+    t_truing = truing.powder_temperature
+    if not modelled or now is None or t_truing is None:
         why = "trued ([truing] muzzle_velocity)"
         if modelled and now is not None:
             why += "; no truing temperature recorded, so the powder model is not applied on top of it"
         return trued, why
-    t_truing = sum(temps) / len(temps)
     flown = trued + now.velocity - _model_velocity(powder, t_truing)
     return flown, (
         f"trued {_velocity_text(trued, system)} at powder {_temperature_text(t_truing, system)} "

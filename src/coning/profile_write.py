@@ -132,7 +132,8 @@ def _complete(data: dict, prof) -> None:
     at.setdefault("humidity", 0)
     w = data.setdefault("wind", {})
     w.setdefault("speed", f"0 {system.unit('wind')}")
-    w.setdefault("from", "12 oclock")  # 0 rad, the parser's default direction
+    # no default "from": a wind direction left unstated stays unstated (Monte Carlo then takes a wind-speed
+    # error as a crosswind, not along the head wind the parser's default direction would be)
     t = data.setdefault("table", {})
     t.setdefault("units", prof.table.units)
     if "ranges" not in t:
@@ -155,11 +156,14 @@ def new_profile(
     unsets: list[str],
     bullet: Optional[dict] = None,
     keep_aero: bool = False,
+    keep_truing: bool = False,
 ) -> _Written:
     """The TOML text of a new profile: from ``from_`` (a profile name or file) or, without it, from
     :func:`blank`; ``--unset`` keys removed, ``--set`` keys applied; ``bullet`` (a bullet-library row's
     [bullet] keys) replaces the whole [bullet] table first. Changing the bullet's weight, diameter or length
-    drops the old bullet's measured tables unless ``keep_aero``."""
+    drops the old bullet's measured tables unless ``keep_aero``. The base profile's [truing] is dropped unless
+    ``keep_truing`` (or a --set of a truing key): it was trued for that rifle and load, and its muzzle velocity
+    would silently override a new one."""
     import datetime as dt
     import tomllib
 
@@ -235,6 +239,18 @@ def new_profile(
                 "[bullet.geometry] (--set bullet.geometry.ogive_length=... etc.) for the coning-theory "
                 "corrections (until then tables use Litz's rules), or --keep-aero to keep them"
             )
+    if (
+        from_ is not None
+        and isinstance(data.get("truing"), dict)
+        and not keep_truing
+        and not any(c.startswith("truing.") for c in changed)
+    ):
+        old = data.pop("truing")
+        what = [k for k in ("muzzle_velocity", "drag_scale", "sight_scale") if k in old]
+        warnings.append(
+            f"dropped [truing] ({', '.join(what) or 'empty'}): {base_name} was trued for its own rifle and "
+            "load, and a trued muzzle velocity would override the one you give; --keep-truing keeps it"
+        )
     data["name"] = name
     if "description" not in changed:
         data["description"] = (

@@ -101,12 +101,16 @@ def register(app, profile_app) -> None:
         check_extension(out, fmt)
         files.check_writable(out, force=force)
         prof = P.load(profile)  # the profile must be valid before it is exported
-        p, notes = a7p.from_profile_dict(prof.raw)
-        data = a7p.encode(p)
+        result = a7p.export(prof.raw, prof.truing)
+        data = a7p.encode(result.profile)
         files.write_atomic(out, lambda fh: fh.write(data), force=force)
         note(f"wrote {out}")
-        for n in notes:
+        for n in result.notes:
             note(f"note: {n}")
+        if result.holds:  # one line, even with --quiet: the device's holds will differ from coning's
+            sys.stderr.write(
+                "coning: warning: not in the a7p file, and they change the holds: " + "; ".join(result.holds) + "\n"
+            )
 
     @bullets_app.command("search")
     def bullets_search(

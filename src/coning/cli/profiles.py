@@ -128,6 +128,13 @@ def register(app, profile_app) -> None:
                 "and bullet.max_spin when --set changes the bullet's weight, diameter or length.",
             ),
         ] = False,
+        keep_truing: Annotated[
+            bool,
+            typer.Option(
+                "--keep-truing",
+                help="With --from: keep the base profile's [truing] (by default it is dropped and the note says so).",
+            ),
+        ] = False,
     ):
         """Write a complete profile (every section present) for your rifle, checked before it is written.
 
@@ -151,7 +158,9 @@ def register(app, profile_app) -> None:
 
             keys, bullet_notes = bullet_keys(bullet)
         try:
-            result = profile_write.new_profile(name, from_, set_ or [], unset or [], bullet=keys, keep_aero=keep_aero)
+            result = profile_write.new_profile(
+                name, from_, set_ or [], unset or [], bullet=keys, keep_aero=keep_aero, keep_truing=keep_truing
+            )
         except ProfileError as exc:  # profile new lists every problem, as profile validate does
             for line in exc.problems:
                 sys.stderr.write(f"coning: error: {line}\n")
