@@ -289,3 +289,68 @@ def test_profile_new_from_a_trued_profile_drops_its_truing(run, tmp_path):
     code, _, err = run("profile", "new", "k", "--from", trued, "--keep-truing", "--out", "k.toml")
     assert code == 0 and "dropped [truing]" not in err
     assert "muzzle_velocity" in tomllib.loads((tmp_path / "k.toml").read_text())["truing"]
+
+
+# --- a7p import: what the written profile holds, and what a refused file holds (issue 23 item 6) ----------
+
+
+def _device_file(path, **fields) -> str:
+    """An a7p file of a plain .308 profile with ``fields`` replaced (A7pProfile names)."""
+    p = a7p.A7pProfile(
+        profile_name="X",
+        bullet_name="B",
+        c_muzzle_velocity=8000,
+        r_twist=1000,
+        b_diameter=308,
+        b_weight=1750,
+        b_length=1240,
+        sc_height=40,
+        distances=[10000, 20000],
+        coef_rows=[a7p.CoefRow(bc_cd=2430, mv=0)],
+        user_note="\n",
+    )
+    for k, v in fields.items():
+        setattr(p, k, v)
+    path.write_bytes(a7p.encode(p))
+    return str(path)
+
+
+def test_import_writes_no_machine_path_no_empty_description_and_a_plain_bc(run, tmp_path):
+    folder = tmp_path / "deep" / "folder"
+    folder.mkdir(parents=True)
+    src = _device_file(folder / "dev.a7p", coef_rows=[a7p.CoefRow(bc_cd=2430, mv=8000)])
+    code, _, err = run("profile", "import", src, "dev", "--out", "dev.toml")
+    assert code == 0, err
+    text = (tmp_path / "dev.toml").read_text()
+    assert str(folder) not in text and "deep" not in text and "Imported from dev.a7p" in text
+    doc = tomllib.loads(text)
+    assert doc["description"].strip() and doc["description"] == "X: imported from dev.a7p"
+    assert doc["bullet"]["bc"] == 0.243 and "bc_bands" not in doc["bullet"]  # one BC row: a plain bc
+    assert "one BC applies at every velocity" in err
+
+
+def test_import_of_a_metric_device_shows_metric(run, tmp_path):
+    metric = _device_file(tmp_path / "m.a7p")  # distances 100 and 200 m
+    yards = _device_file(tmp_path / "y.a7p", distances=[9144, 18288])  # 100 and 200 yd
+    assert run("profile", "import", metric, "m", "--out", "m.toml")[0] == 0
+    assert run("profile", "import", yards, "y", "--out", "y.toml")[0] == 0
+    assert P.load(str(tmp_path / "m.toml")).table.units == "metric"
+    assert P.load(str(tmp_path / "y.toml")).table.units == "imperial"
+    code, out, _ = run("table", "m.toml", "--format", "json")
+    assert code == 0 and "range_m" in json.loads(out)["rows"][0]
+
+
+def test_a_legacy_cdm_file_is_refused_saying_it_holds_mach_times_10(run, tmp_path):
+    rows = [a7p.CoefRow(bc_cd=3000, mv=m) for m in (5, 8, 10, 12, 20, 40)]  # Mach 0.5 to 4.0, x 10
+    src = _device_file(tmp_path / "cdm.a7p", bc_type=2, coef_rows=rows)
+    code, _, err = run("profile", "import", src, "cdm", "--out", "cdm.toml")
+    assert code == 2 and err.count("\n") == 1
+    assert "Mach 0.5 to 4 read as Mach x 10 (the legacy CDM layout)" in err and "0.0005" in err
+
+
+def test_a_file_holding_an_unusable_profile_says_what_it_holds(run, tmp_path):
+    src = _device_file(tmp_path / "broken.a7p", c_muzzle_velocity=500000, r_twist=1, sc_height=100000)
+    code, _, err = run("profile", "import", src, "b", "--out", "b.toml")
+    assert code == 2 and err.count("\n") == 1 and "profile validate" not in err
+    for what in ("'50000 m/s'", "c_muzzle_velocity", "sc_height", "r_twist", "the a7p file decodes"):
+        assert what in err, what

@@ -33,6 +33,9 @@ MAX_BC_ROWS = 5
 MAX_CD_ROWS = 200
 MAX_DISTANCES = 200
 MAX_SHORT_NAME = 8
+# A custom table whose Mach values (x 10000) all lie at or below this is a legacy CDM file storing Mach x 10:
+# Mach 0.01 read at this format's scale is no bullet's table, 10 (Mach 1.0 x 10) a typical row of the old one.
+LEGACY_MACH_MAX = 100
 UNUSED_SWITCH = 255  # c_idx of a switch that points at no distance
 INT32 = (-(1 << 31), (1 << 31) - 1)
 # Distances written when the profile has no [table] ranges: close range, then every 50 m to 1000 m.
@@ -261,6 +264,16 @@ def check(p: A7pProfile, writing: bool = False) -> None:
     custom = BC_TYPES[p.bc_type] == "CUSTOM"
     what, key = ("CD", "Mach") if custom else ("BC", "velocity")
     rows = _rows_used(p)
+    if custom and not writing and rows and max(r.mv for r in rows) <= LEGACY_MACH_MAX:
+        machs = sorted(r.mv for r in rows)
+        dup = next((a for a, b in zip(machs, machs[1:]) if a == b), None)
+        raise A7pError(
+            f"coef_rows: the {len(rows)} CD rows give Mach {_decimal(machs[0], 10)} to {_decimal(machs[-1], 10)} "
+            "read as Mach x 10 (the legacy CDM layout), not the Mach x 10000 of this format (which would make "
+            f"them {_decimal(machs[0], 10000)} to {_decimal(machs[-1], 10000)})"
+            + (f", and two rows share Mach {_decimal(dup, 10)} at that resolution" if dup is not None else "")
+            + ": convert the table to Mach x 10000, or give it as [bullet.drag_table]"
+        )
     limit = MAX_CD_ROWS if custom else MAX_BC_ROWS
     least = 2 if custom else 1
     if not least <= len(rows) <= limit:
@@ -299,8 +312,8 @@ def to_profile_dict(p: A7pProfile) -> tuple[dict, list[str]]:
     check(p)
     notes: list[str] = []
     data: dict = {"schema": 1, "name": p.profile_name or p.bullet_name or "a7p"}
-    if p.user_note:
-        data["description"] = p.user_note
+    if p.user_note.strip():  # a blank note ("\n", as some writers leave it) is no description
+        data["description"] = p.user_note.strip()
     bullet: dict = {}
     if p.bullet_name:
         bullet["name"] = p.bullet_name
@@ -321,8 +334,13 @@ def to_profile_dict(p: A7pProfile) -> tuple[dict, list[str]]:
             "mach": [float(_decimal(r.mv, 10000)) for r in rows],
             "cd": [float(_decimal(r.bc_cd, 10000)) for r in rows],
         }
-    elif len(rows) == 1 and rows[0].mv == 0:
+    elif len(rows) == 1:  # one BC is a plain bc, whatever velocity the row names (it applies at every one)
         bullet["bc"] = float(_decimal(rows[0].bc_cd, 10000))
+        if rows[0].mv:
+            notes.append(
+                f"coef_rows: the one BC row names {_decimal(rows[0].mv, 10)} m/s; one BC applies at every "
+                "velocity, so it is a plain bullet.bc"
+            )
     else:
         rows.sort(key=lambda r: -r.mv)
         bullet["bc_bands"] = [
@@ -351,6 +369,8 @@ def to_profile_dict(p: A7pProfile) -> tuple[dict, list[str]]:
     zero["look_angle"] = f"{p.c_zero_w_pitch} deg"
     zero["powder_temperature"] = f"{p.c_zero_p_temperature} degC"
     data["zero"] = zero
+    if metric_device(p):
+        data["table"] = {"units": "metric"}
 
     if p.zero_x or p.zero_y:
         notes.append(
@@ -368,6 +388,36 @@ def to_profile_dict(p: A7pProfile) -> tuple[dict, list[str]]:
         if getattr(p, name):
             notes.append(f"{name}: {getattr(p, name)!r}")
     return data, notes
+
+
+def metric_device(p: A7pProfile) -> bool:
+    """Whether the file comes from a device set to metric: its zero distance is a whole number of metres and
+    not of yards (a yard device stores 100 yd as 91.44 m). Every a7p file holds metric units; only the
+    distances a device offers tell its display."""
+    zero_cm = p.distances[p.c_zero_distance_idx]
+    yards = U.to(zero_cm / 100, "yd", "length")
+    return zero_cm % 100 == 0 and abs(yards - round(yards)) > 0.005
+
+
+# The profile key each a7p field becomes on import (an imported profile's problem names the file's field).
+FIELD_OF_KEY = {
+    "rifle.muzzle_velocity": "c_muzzle_velocity",
+    "rifle.twist": "r_twist",
+    "rifle.sight_height": "sc_height",
+    "rifle.zero_range": "distances[c_zero_distance_idx]",
+    "rifle.mv_temperature": "c_zero_temperature",
+    "rifle.powder_sensitivity": "c_t_coeff",
+    "bullet.weight": "b_weight",
+    "bullet.diameter": "b_diameter",
+    "bullet.length": "b_length",
+    "bullet.bc": "coef_rows",
+    "bullet.bc_bands": "coef_rows",
+    "bullet.drag_table": "coef_rows",
+    "zero.temperature": "c_zero_air_temperature",
+    "zero.pressure": "c_zero_air_pressure",
+    "zero.look_angle": "c_zero_w_pitch",
+    "zero.powder_temperature": "c_zero_p_temperature",
+}
 
 
 # --- TOML profile table -> A7pProfile ---------------------------------------------------------------------

@@ -437,10 +437,12 @@ def import_a7p(raw: bytes, source: str) -> _Written:
     from . import __version__, a7p
     from . import profile as P
 
+    name = Path(source).name  # the file's name only: the written profile names no folder of this machine
     try:
         data, notes = a7p.to_profile_dict(a7p.decode(raw))
     except a7p.A7pError as exc:
         raise a7p.A7pError(f"{source}: {exc}") from None
+    data.setdefault("description", f"{data['name']}: imported from {name}")
     doc, pending, more = for_this_parser(data)
     check = copy.deepcopy(doc)
     missing_length = "length" not in check["bullet"]
@@ -448,10 +450,19 @@ def import_a7p(raw: bytes, source: str) -> _Written:
         diameter = U.parse(check["bullet"]["diameter"], "length")
         check["bullet"]["length"] = f"{4 * diameter} m"
         pending.append('[bullet] length = "?"  (not in the a7p file: measure the bullet; Sg needs it)')
-    profile = P.parse_profile(check, source)
-    header = [
-        f"Imported from {source} by `coning profile import` (coning {__version__}, {dt.date.today().isoformat()})."
-    ]
+    try:
+        profile = P.parse_profile(check, name)
+    except ProfileError as exc:  # the file decodes, but what it holds is no usable profile: say what
+        problems = []
+        for line in exc.problems:
+            line = line.removeprefix(f"{name}: ")
+            key = line.split(":")[0]
+            field = a7p.FIELD_OF_KEY.get(key)
+            problems.append(f"{line} (the file's {field})" if field else line)
+        raise a7p.A7pError(
+            f"{source}: the a7p file decodes, but the profile it holds cannot be used: " + "; ".join(problems)
+        ) from None
+    header = [f"Imported from {name} by `coning profile import` (coning {__version__}, {dt.date.today().isoformat()})."]
     header += ["Not carried from the a7p file:"] + [f"  {n}" for n in notes] if notes else []
     text = document_text(header, doc, pending)
     return _Written(text, None if missing_length else profile, [*notes, *more])
