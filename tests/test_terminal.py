@@ -218,3 +218,26 @@ def test_jump_opens_with_the_applied_jump(tmp_path):
     assert f"{abs(applied):.4f} mrad" in first and "MOA" in first
     other = _terminal(["jump", "--wind", "10", "--jump-method", "coning"], 80, tmp_path).splitlines()[0]
     assert f"{abs(doc['rows'][0]['vertical_mrad']):.4f} mrad" in other and "coning theory" in other
+
+
+def test_long_words_wrap_at_their_boundaries(tmp_path):
+    """A word too long for its column breaks at a boundary inside it, never mid-word (issue 23 item 8):
+    simulate's source `(stability.spin_history)` at 80 columns."""
+    screen = _terminal(["simulate"], 80, tmp_path)
+    flat = [t for line in screen.splitlines() for t in _tokens(line)]
+    assert "spin_history)" in flat or "(stability.spin_history)" in flat, screen
+    assert not any(t.startswith("tability") for t in flat)
+
+
+@pytest.mark.parametrize(
+    "text,width,lines",
+    [
+        ("the simulated path (stability.spin_history)", 20, ["the simulated path", "(stability.", "spin_history)"]),
+        ("a [bullet.aero] cm_alpha_table_value entry", 16, ["a [bullet.aero]", "cm_alpha_table_", "value entry"]),
+        ("x" * 40, 20, ["x" * 20, "x" * 20]),  # no boundary at all: it breaks where it must
+    ],
+)
+def test_wrap_breaks_a_long_word_at_a_boundary(text, width, lines):
+    from coning.output.render import _wrap
+
+    assert _wrap(text, width) == lines

@@ -216,8 +216,41 @@ def _min_width(c: Column, cells: list[str]) -> int:
 
 
 def _wrap(text: str, width: int) -> list[str]:
-    """Lines of at most ``width`` broken at spaces; only a word longer than LONG_WORD (and the width) breaks."""
-    return textwrap.wrap(text, width, break_long_words=width >= LONG_WORD, break_on_hyphens=False) or [""]
+    """Lines of at most ``width`` broken at spaces; only a word longer than LONG_WORD (and the width) breaks,
+    and then at a boundary inside it (after ``.`` or ``/``, else after ``_`` or ``-``, or before ``(``:
+    ``(stability.`` / ``spin_history)``), mid-word only where it has none."""
+    words = text.split()
+    if width < LONG_WORD or all(len(w) <= width for w in words):
+        return textwrap.wrap(text, width, break_long_words=width >= LONG_WORD, break_on_hyphens=False) or [""]
+    lines: list[str] = []
+    cur = ""
+    for w in words:
+        while w:
+            room = width - (len(cur) + 1 if cur else 0)
+            if len(w) <= room:
+                cur, w = (f"{cur} {w}" if cur else w), ""
+            elif len(w) <= width and cur:
+                lines.append(cur)
+                cur = ""
+            else:
+                cut = _boundary(w, room)
+                if cut is None and cur:
+                    lines.append(cur)
+                    cur = ""
+                    continue
+                cut = cut or room  # no boundary on an empty line: the word breaks where it must
+                lines.append(f"{cur} {w[:cut]}" if cur else w[:cut])
+                cur, w = "", w[cut:]
+    return lines + ([cur] if cur else []) or [""]
+
+
+def _boundary(word: str, most: int) -> int | None:
+    """The longest head of ``word`` of at most ``most`` characters that ends at a boundary inside it."""
+    for marks in ("./", "_-"):
+        cuts = [k for k in range(1, min(most, len(word) - 1) + 1) if word[k - 1] in marks or word[k] == "("]
+        if cuts:
+            return cuts[-1]
+    return None
 
 
 def layout(tab: Tabular, width: int | None, wanted: list[str] | None = None, gap: int = PLAIN_GAP) -> Layout:
