@@ -241,3 +241,11 @@ def test_wrap_breaks_a_long_word_at_a_boundary(text, width, lines):
     from coning.output.render import _wrap
 
     assert _wrap(text, width) == lines
+
+
+def test_pbr_keeps_its_explanation_column_at_80_columns(tmp_path):
+    """A 38-character table has room for its notes: they wrap, the column is not left out (issue 23 item 8)."""
+    screen = _terminal(["pbr", "--vital", "6in"], 80, tmp_path)
+    flat = " ".join(screen.split())
+    assert "left out" not in flat and "the path rises through the sight line" in flat, screen
+    assert max(len(line.rstrip()) for line in screen.splitlines()) <= 80
