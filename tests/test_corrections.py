@@ -212,6 +212,8 @@ def test_cli_jump_shows_the_window():
     assert [r["coning_window_n"] for r in doc["rows"]] == [2, 2]
     assert doc["warnings"] and "within 5 %" in doc["warnings"][0]
     code, text, _ = _cli("jump", "m118lr-175", "--wind", "10")
+    assert "warning: R = 5.069" in text and "-v/--verbose" in text  # the explanations are under -v
+    code, text, _ = _cli("jump", "m118lr-175", "--wind", "10", "-v")
     assert "warning: R = 5.069" in text and "counts the drag twice" in text
 
 

@@ -493,9 +493,8 @@ def stability(st, row, profile, out: Out, verbose: bool = True) -> tuple[Tabular
     else:
         items = [i for i in items if i[0] in STABILITY_BRIEF]
         foot.append("-v/--verbose: every quantity, with the coefficients and their sources")
-    tab = _kv(
-        f"Sg {st.sg:.3f}: {st.verdict}", items, foot, subtitle=[f"{b.name} at {'the ' if row is None else ''}{where}"]
-    )
+    tab = _kv("", items, foot)  # the answer first, kept by --quiet
+    tab.essential = [f"Sg {st.sg:.3f}: {st.verdict}", f"{b.name} at {'the ' if row is None else ''}{where}"]
     coning_key = out.key("small", "coning_radius")
     doc = {
         "profile": profile.name,
@@ -646,7 +645,8 @@ def twist(tr, profile, out: Out, verbose: bool = True) -> tuple[Tabular, dict]:
         if why:
             foot.append("the hyper-stable twist is the paper's theory, not a twist to order: use Miller's twists")
         foot.append("-v/--verbose: the coefficients, the sources and the practical limits")
-    tab = _kv(head, items, foot, subtitle=sub)
+    tab = _kv("", items, foot)
+    tab.essential = [head, *sub]  # the answer first, kept by --quiet
     doc = {
         "profile": profile.name,
         "units": out.system,
@@ -855,14 +855,7 @@ def jump(results, ranges, profile, out: Out, method: str = "mccoy", verbose: boo
     else:
         foot.append("-v/--verbose: the intermediates, each wind's row and what each method is")
     tabs = [
-        Tabular(
-            title=headline,
-            columns=cols,
-            rows=rows,
-            subtitle=sub,
-            footer=foot,
-            essential=[],
-        )
+        Tabular(title="", columns=cols, rows=rows, footer=foot, essential=[headline, *sub])  # kept by --quiet
     ]
     rows_doc = []
     summary_cols = [
@@ -1073,11 +1066,11 @@ def drift(
         ]
     tabs = [
         Tabular(
-            title=drift_headline(dr, profile, out, applied),
+            title="",
             columns=cols,
             rows=rows,
             footer=foot,
-            subtitle=[f"Spin drift: {profile.bullet.name}"],
+            essential=[drift_headline(dr, profile, out, applied), f"Spin drift: {profile.bullet.name}"],
         )
     ]
     if fp and verbose:
