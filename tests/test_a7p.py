@@ -353,3 +353,33 @@ int32 = st.integers(-(1 << 31), (1 << 31) - 1)
 )
 def test_any_valid_profile_survives_encode_decode(p):
     assert a7p.decode(a7p.encode(p)) == p
+
+
+def test_export_scales_the_drag_by_the_truing_or_warns_that_it_cannot():
+    """A [truing] drag scale (piecewise linear in Mach, constant beyond its ends) multiplies a custom table
+    point by point, with a point added at each knot inside it; over BC bands it cannot, and says so."""
+    from coning.model import Truing
+
+    table = {"mach": [0.5, 1.0, 2.0], "cd": [0.2, 0.4, 0.3]}
+    data = {**CANONICAL, "bullet": {**CANONICAL["bullet"], "drag_model": "CUSTOM", "drag_table": table}}
+    data["bullet"].pop("bc", None)
+    truing = Truing(drag_scale=((0.8, 1.1), (1.5, 0.9)))
+    e = a7p.export(data, truing)
+    rows = sorted((r.mv / 10000, r.bc_cd / 10000) for r in e.profile.coef_rows)
+    # 0.5: held at 1.1; 0.8: a knot, CD 0.2 + 0.6 x 0.2 = 0.32 times 1.1; 1.0: 1.1 - 0.2/0.7 x 0.2; 2.0: held at 0.9
+    expected = [(0.5, 0.22), (0.8, 0.352), (1.0, 0.4 * (1.1 - 0.2 * 0.2 / 0.7)), (1.5, 0.35 * 0.9), (2.0, 0.27)]
+    assert [m for m, _ in rows] == [m for m, _ in expected]
+    assert [c for _, c in rows] == pytest.approx([c for _, c in expected], abs=1e-4)
+    assert not e.holds
+    banded = {
+        **CANONICAL,
+        "bullet": {
+            **CANONICAL["bullet"],
+            "drag_model": "G1",
+            "bc_bands": [{"bc": 0.505, "above": "853.4 m/s"}, {"bc": 0.485, "above": "0 m/s"}],
+        },
+    }
+    banded["bullet"].pop("bc", None)
+    e = a7p.export(banded, Truing(drag_scale=((1.0, 1.05),), sight_scale=1.02))
+    assert any(h.startswith("truing.drag_scale") for h in e.holds)
+    assert any(h.startswith("truing.sight_scale") for h in e.holds)

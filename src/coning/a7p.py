@@ -702,8 +702,13 @@ def export(data: dict, truing: Truing | None) -> Export:
     exported = _EXPORTED if z is not None else _EXPORTED | {f"atmosphere.{k}" for k in _ZERO_AIR}
     exported = exported | carried | ({"truing.method", "truing.date", "truing.observations"} if carried else set())
     left = [k for k in _dotted_keys(data) if k not in exported]
-    if truing is not None and truing.sight_scale != 1.0 and "truing.sight_scale" not in left:
-        left.append("truing.sight_scale")
+    if truing is not None:  # what [truing] changes but the file cannot hold, however the profile wrote it
+        for key, applies in (
+            ("truing.drag_scale", bool(truing.drag_scale)),
+            ("truing.sight_scale", truing.sight_scale != 1.0),
+        ):
+            if applies and key not in carried and key not in left:
+                left.append(key)
     if left:
         notes.append("not carried (the format has no field for them): " + ", ".join(left))
     by_effect: dict[str, list[str]] = {}
