@@ -223,3 +223,134 @@ def test_profile_new_with_sierra_bands(run, tmp_path):
         assert prof.bullet.bc == pytest.approx(bc_si(0.505), rel=1e-12)
         assert '# [bullet] bc_bands = [{ bc = 0.505, above = "2800 ft/s" }' in text
         assert "bc_atmosphere" in err
+
+
+# --- a trued profile out to a7p, and profile new --from it (issue 23 item 5) -------------------------------
+
+
+def _trued(run, tmp_path, drag: bool = True) -> str:
+    """The 6.5 Creedmoor trued to 9.50 mil at 1000 yd (its box MV 2710 ft/s gives 9.16) and, with ``drag``, to
+    23.00 mil at 1600 yd."""
+    path = tmp_path / "trued.toml"
+    assert run("profile", "new", "trued", "--from", "6.5cm-140-eldm", "--out", path)[0] == 0
+    assert run("true", "mv", path, "--at", "1000yd", "--observed", "9.5mil", "--write")[0] == 0
+    if drag:
+        code, _, err = run("true", "drag", path, "--at", "1600yd", "--observed", "23.0mil", "--write", "--force")
+        assert code == 0, err
+    return str(path)
+
+
+def _come_ups(run, profile, ranges="1000,1600") -> list[float]:
+    code, out, err = run("table", profile, "--range", ranges, "--format", "json")
+    assert code == 0, err
+    return [r["elevation_mil"] for r in json.loads(out)["rows"]]
+
+
+def test_export_of_a_trued_profile_carries_its_muzzle_velocity_and_drag(run, tmp_path):
+    trued = _trued(run, tmp_path)
+    code, _, err = run("profile", "export", trued, "--out", "t.a7p")
+    assert code == 0, err
+    p = a7p.decode((tmp_path / "t.a7p").read_bytes())
+    doc = tomllib.loads((tmp_path / "trued.toml").read_text())
+    assert p.c_muzzle_velocity / 10 == pytest.approx(P.parse_profile(doc, trued).truing.muzzle_velocity, abs=0.05)
+    assert p.c_muzzle_velocity / 10 < 810  # not the box 2710 ft/s (826 m/s)
+    assert a7p.BC_TYPES[p.bc_type] == "CUSTOM" and "truing.drag_scale: the trued drag written as a CD table" in err
+    assert "truing.muzzle_velocity" not in err.split("not carried")[-1]  # carried, so not listed as left out
+    assert run("profile", "import", "t.a7p", "back", "--out", "back.toml")[0] == 0
+    # the device's holds are coning's trued ones, within the format's steps (0.1 m/s, 1 mm of sight height)
+    assert _come_ups(run, "back.toml") == pytest.approx(_come_ups(run, trued), abs=0.02)
+    assert _come_ups(run, "back.toml")[0] == pytest.approx(9.50, abs=0.02)
+
+
+def test_export_warns_once_of_what_changes_the_holds_and_is_not_carried(run, tmp_path):
+    trued = _trued(run, tmp_path, drag=False)
+    text = (tmp_path / "trued.toml").read_text().replace('method = "mv"\n', 'method = "mv"\nsight_scale = 1.02\n')
+    (tmp_path / "trued.toml").write_text(text)
+    code, _, err = run("profile", "export", trued, "--out", "t.a7p")
+    assert code == 0, err
+    warnings = [line for line in err.splitlines() if line.startswith("coning: warning:")]
+    assert len(warnings) == 1 and "truing.sight_scale" in warnings[0] and "change the holds" in warnings[0]
+    code, _, err = run("-q", "profile", "export", "paper-308-168", "--out", "p.a7p")
+    assert code == 0 and err.count("\n") == 1 and "bullet.aero" in err and "spin drift and jump" in err
+    code, _, err = run("profile", "export", "m118lr-175", "--out", "m.a7p")
+    assert code == 0 and "warning" not in err
+
+
+def test_profile_new_from_a_trued_profile_drops_its_truing(run, tmp_path):
+    trued = _trued(run, tmp_path, drag=False)
+    code, _, err = run(
+        "profile", "new", "n", "--from", trued, "--set", "rifle.muzzle_velocity=2800 ft/s", "--out", "n.toml"
+    )
+    assert code == 0, err
+    assert "dropped [truing]" in err and "--keep-truing" in err
+    assert "truing" not in tomllib.loads((tmp_path / "n.toml").read_text())
+    code, out, _ = run("profile", "show", "n.toml", "--format", "json")
+    assert P.load(str(tmp_path / "n.toml")).rifle.muzzle_velocity == pytest.approx(2800 * 0.3048)
+    code, _, err = run("profile", "new", "k", "--from", trued, "--keep-truing", "--out", "k.toml")
+    assert code == 0 and "dropped [truing]" not in err
+    assert "muzzle_velocity" in tomllib.loads((tmp_path / "k.toml").read_text())["truing"]
+
+
+# --- a7p import: what the written profile holds, and what a refused file holds (issue 23 item 6) ----------
+
+
+def _device_file(path, **fields) -> str:
+    """An a7p file of a plain .308 profile with ``fields`` replaced (A7pProfile names)."""
+    p = a7p.A7pProfile(
+        profile_name="X",
+        bullet_name="B",
+        c_muzzle_velocity=8000,
+        r_twist=1000,
+        b_diameter=308,
+        b_weight=1750,
+        b_length=1240,
+        sc_height=40,
+        distances=[10000, 20000],
+        coef_rows=[a7p.CoefRow(bc_cd=2430, mv=0)],
+        user_note="\n",
+    )
+    for k, v in fields.items():
+        setattr(p, k, v)
+    path.write_bytes(a7p.encode(p))
+    return str(path)
+
+
+def test_import_writes_no_machine_path_no_empty_description_and_a_plain_bc(run, tmp_path):
+    folder = tmp_path / "deep" / "folder"
+    folder.mkdir(parents=True)
+    src = _device_file(folder / "dev.a7p", coef_rows=[a7p.CoefRow(bc_cd=2430, mv=8000)])
+    code, _, err = run("profile", "import", src, "dev", "--out", "dev.toml")
+    assert code == 0, err
+    text = (tmp_path / "dev.toml").read_text()
+    assert str(folder) not in text and "deep" not in text and "Imported from dev.a7p" in text
+    doc = tomllib.loads(text)
+    assert doc["description"].strip() and doc["description"] == "X: imported from dev.a7p"
+    assert doc["bullet"]["bc"] == 0.243 and "bc_bands" not in doc["bullet"]  # one BC row: a plain bc
+    assert "one BC applies at every velocity" in err
+
+
+def test_import_of_a_metric_device_shows_metric(run, tmp_path):
+    metric = _device_file(tmp_path / "m.a7p")  # distances 100 and 200 m
+    yards = _device_file(tmp_path / "y.a7p", distances=[9144, 18288])  # 100 and 200 yd
+    assert run("profile", "import", metric, "m", "--out", "m.toml")[0] == 0
+    assert run("profile", "import", yards, "y", "--out", "y.toml")[0] == 0
+    assert P.load(str(tmp_path / "m.toml")).table.units == "metric"
+    assert P.load(str(tmp_path / "y.toml")).table.units == "imperial"
+    code, out, _ = run("table", "m.toml", "--format", "json")
+    assert code == 0 and "range_m" in json.loads(out)["rows"][0]
+
+
+def test_a_legacy_cdm_file_is_refused_saying_it_holds_mach_times_10(run, tmp_path):
+    rows = [a7p.CoefRow(bc_cd=3000, mv=m) for m in (5, 8, 10, 12, 20, 40)]  # Mach 0.5 to 4.0, x 10
+    src = _device_file(tmp_path / "cdm.a7p", bc_type=2, coef_rows=rows)
+    code, _, err = run("profile", "import", src, "cdm", "--out", "cdm.toml")
+    assert code == 2 and err.count("\n") == 1
+    assert "Mach 0.5 to 4 read as Mach x 10 (the legacy CDM layout)" in err and "0.0005" in err
+
+
+def test_a_file_holding_an_unusable_profile_says_what_it_holds(run, tmp_path):
+    src = _device_file(tmp_path / "broken.a7p", c_muzzle_velocity=500000, r_twist=1, sc_height=100000)
+    code, _, err = run("profile", "import", src, "b", "--out", "b.toml")
+    assert code == 2 and err.count("\n") == 1 and "profile validate" not in err
+    for what in ("'50000 m/s'", "c_muzzle_velocity", "sc_height", "r_twist", "the a7p file decodes"):
+        assert what in err, what

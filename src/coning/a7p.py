@@ -21,8 +21,9 @@ from dataclasses import fields as dc_fields
 from . import protowire as W
 from . import units as U
 from .atmosphere import icao
-from .drag import STANDARD_MODELS, standard_table
+from .drag import STANDARD_MODELS, interpolator, modulated, standard_table
 from .errors import InputError
+from .model import Truing
 from .records import dataclass
 
 CHECKSUM_CHARS = 32
@@ -32,6 +33,9 @@ MAX_BC_ROWS = 5
 MAX_CD_ROWS = 200
 MAX_DISTANCES = 200
 MAX_SHORT_NAME = 8
+# A custom table whose Mach values (x 10000) all lie at or below this is a legacy CDM file storing Mach x 10:
+# Mach 0.01 read at this format's scale is no bullet's table, 10 (Mach 1.0 x 10) a typical row of the old one.
+LEGACY_MACH_MAX = 100
 UNUSED_SWITCH = 255  # c_idx of a switch that points at no distance
 INT32 = (-(1 << 31), (1 << 31) - 1)
 # Distances written when the profile has no [table] ranges: close range, then every 50 m to 1000 m.
@@ -260,6 +264,16 @@ def check(p: A7pProfile, writing: bool = False) -> None:
     custom = BC_TYPES[p.bc_type] == "CUSTOM"
     what, key = ("CD", "Mach") if custom else ("BC", "velocity")
     rows = _rows_used(p)
+    if custom and not writing and rows and max(r.mv for r in rows) <= LEGACY_MACH_MAX:
+        machs = sorted(r.mv for r in rows)
+        dup = next((a for a, b in zip(machs, machs[1:]) if a == b), None)
+        raise A7pError(
+            f"coef_rows: the {len(rows)} CD rows give Mach {_decimal(machs[0], 10)} to {_decimal(machs[-1], 10)} "
+            "read as Mach x 10 (the legacy CDM layout), not the Mach x 10000 of this format (which would make "
+            f"them {_decimal(machs[0], 10000)} to {_decimal(machs[-1], 10000)})"
+            + (f", and two rows share Mach {_decimal(dup, 10)} at that resolution" if dup is not None else "")
+            + ": convert the table to Mach x 10000, or give it as [bullet.drag_table]"
+        )
     limit = MAX_CD_ROWS if custom else MAX_BC_ROWS
     least = 2 if custom else 1
     if not least <= len(rows) <= limit:
@@ -298,8 +312,8 @@ def to_profile_dict(p: A7pProfile) -> tuple[dict, list[str]]:
     check(p)
     notes: list[str] = []
     data: dict = {"schema": 1, "name": p.profile_name or p.bullet_name or "a7p"}
-    if p.user_note:
-        data["description"] = p.user_note
+    if p.user_note.strip():  # a blank note ("\n", as some writers leave it) is no description
+        data["description"] = p.user_note.strip()
     bullet: dict = {}
     if p.bullet_name:
         bullet["name"] = p.bullet_name
@@ -320,8 +334,13 @@ def to_profile_dict(p: A7pProfile) -> tuple[dict, list[str]]:
             "mach": [float(_decimal(r.mv, 10000)) for r in rows],
             "cd": [float(_decimal(r.bc_cd, 10000)) for r in rows],
         }
-    elif len(rows) == 1 and rows[0].mv == 0:
+    elif len(rows) == 1:  # one BC is a plain bc, whatever velocity the row names (it applies at every one)
         bullet["bc"] = float(_decimal(rows[0].bc_cd, 10000))
+        if rows[0].mv:
+            notes.append(
+                f"coef_rows: the one BC row names {_decimal(rows[0].mv, 10)} m/s; one BC applies at every "
+                "velocity, so it is a plain bullet.bc"
+            )
     else:
         rows.sort(key=lambda r: -r.mv)
         bullet["bc_bands"] = [
@@ -350,6 +369,8 @@ def to_profile_dict(p: A7pProfile) -> tuple[dict, list[str]]:
     zero["look_angle"] = f"{p.c_zero_w_pitch} deg"
     zero["powder_temperature"] = f"{p.c_zero_p_temperature} degC"
     data["zero"] = zero
+    if metric_device(p):
+        data["table"] = {"units": "metric"}
 
     if p.zero_x or p.zero_y:
         notes.append(
@@ -367,6 +388,36 @@ def to_profile_dict(p: A7pProfile) -> tuple[dict, list[str]]:
         if getattr(p, name):
             notes.append(f"{name}: {getattr(p, name)!r}")
     return data, notes
+
+
+def metric_device(p: A7pProfile) -> bool:
+    """Whether the file comes from a device set to metric: its zero distance is a whole number of metres and
+    not of yards (a yard device stores 100 yd as 91.44 m). Every a7p file holds metric units; only the
+    distances a device offers tell its display."""
+    zero_cm = p.distances[p.c_zero_distance_idx]
+    yards = U.to(zero_cm / 100, "yd", "length")
+    return zero_cm % 100 == 0 and abs(yards - round(yards)) > 0.005
+
+
+# The profile key each a7p field becomes on import (an imported profile's problem names the file's field).
+FIELD_OF_KEY = {
+    "rifle.muzzle_velocity": "c_muzzle_velocity",
+    "rifle.twist": "r_twist",
+    "rifle.sight_height": "sc_height",
+    "rifle.zero_range": "distances[c_zero_distance_idx]",
+    "rifle.mv_temperature": "c_zero_temperature",
+    "rifle.powder_sensitivity": "c_t_coeff",
+    "bullet.weight": "b_weight",
+    "bullet.diameter": "b_diameter",
+    "bullet.length": "b_length",
+    "bullet.bc": "coef_rows",
+    "bullet.bc_bands": "coef_rows",
+    "bullet.drag_table": "coef_rows",
+    "zero.temperature": "c_zero_air_temperature",
+    "zero.pressure": "c_zero_air_pressure",
+    "zero.look_angle": "c_zero_w_pitch",
+    "zero.powder_temperature": "c_zero_p_temperature",
+}
 
 
 # --- TOML profile table -> A7pProfile ---------------------------------------------------------------------
@@ -512,8 +563,44 @@ def _fit(value: float, scale: int, key: str, unit: str, notes: list[str]) -> int
     return n
 
 
+# Keys that change coning's holds and that an a7p file cannot carry, with what they do (the export warns).
+HOLD_KEYS = {
+    "truing.sight_scale": "the tall-target scale of every dial value",
+    "truing.drag_scale": "the trued drag (with BC bands the format cannot scale it)",
+    "rifle.mv_table": "the muzzle velocity by powder temperature",
+    "zero.offset_up": "the zero's point-of-impact offset",
+    "zero.offset_right": "the zero's point-of-impact offset",
+    "bullet.aero": "coning's spin drift and jump (the device computes its own)",
+    "bullet.inertia": "coning's spin drift and jump (the device computes its own)",
+    "corrections.jump_method": "the jump method",
+    "corrections.drift_method": "the spin-drift method",
+    "corrections.scf": "the spin-drift factor",
+}
+
+
+@dataclass(frozen=True)
+class Export:
+    """An a7p profile made from a TOML one: ``notes`` on what the format could not carry or rounded, and
+    ``holds``, the keys among them that change coning's holds (``keys: what they do``)."""
+
+    profile: A7pProfile
+    notes: tuple[str, ...]
+    holds: tuple[str, ...]
+
+
 def from_profile_dict(data: dict) -> tuple[A7pProfile, list[str]]:
-    """The a7p profile for a TOML profile table, and notes on what the format could not carry.
+    """The a7p profile for a TOML profile table (its [truing] not applied), and the notes of ``export``."""
+    e = export(data, None)
+    return e.profile, list(e.notes)
+
+
+def export(data: dict, truing: Truing | None) -> Export:
+    """The a7p profile for a TOML profile table, notes on what the format could not carry, and the keys
+    among them that change the holds.
+
+    ``truing`` (the parsed [truing], SI) is applied: its muzzle velocity is written as the file's, at the
+    powder temperature it was trued at (``Truing.powder_temperature``), and its drag scale multiplies the
+    drag, written as a CD table (``_scaled_drag``); its sight scale has no field and is a hold warning.
 
     Distances are the profile's [table] ranges if it has them, else 25, 50, 75 m and 100 to 1000 m by
     50 m, with the zero range added; the device switches are four unused presets; coefficient rows run
@@ -541,9 +628,26 @@ def from_profile_dict(data: dict) -> tuple[A7pProfile, list[str]]:
     p.short_name_bot = f"{weight_gr:.0f}gr"[:MAX_SHORT_NAME]
     p.caliber = p.short_name_top
     _coefficients(b, p, weight_gr, diameter_in, notes)
+    carried: set[str] = set()
+    if truing is not None and truing.drag_scale:
+        if _scaled_drag(b, p, weight_gr, diameter_in, truing.drag_scale, notes):
+            carried.add("truing.drag_scale")
 
     mv = _required(rf, "muzzle_velocity", "rifle", "velocity", "m/s")
-    p.c_muzzle_velocity = _fit(mv, 10, "rifle.muzzle_velocity", "m/s", notes)
+    is_trued = truing is not None and truing.muzzle_velocity is not None
+    p.c_muzzle_velocity = _fit(mv, 10, "rifle.muzzle_velocity", "m/s", [] if is_trued else notes)
+    trued_t = None
+    if truing is not None and truing.muzzle_velocity is not None:
+        trued = truing.muzzle_velocity
+        p.c_muzzle_velocity = _fit(trued, 10, "truing.muzzle_velocity", "m/s", notes)
+        carried.add("truing.muzzle_velocity")
+        trued_t = truing.powder_temperature
+        notes.append(
+            f"truing.muzzle_velocity: the trued {trued:.1f} m/s is written as the muzzle velocity "
+            f"(rifle.muzzle_velocity {mv:.1f} m/s is not)"
+            + (f", at the powder temperature it was trued at ({trued_t - 273.15:.0f} degC)" if trued_t else "")
+        )
+        mv = trued
     p.r_twist = _fit(_required(rf, "twist", "rifle", "length", "in"), 100, "rifle.twist", "in", notes)
     td = str(rf.get("twist_direction", "right")).lower()
     if td not in ("right", "rh", "r", "left", "lh", "l"):
@@ -574,6 +678,8 @@ def from_profile_dict(data: dict) -> tuple[A7pProfile, list[str]]:
         powder_key = "rifle.powder_temperature"
     p.c_zero_p_temperature = _fit(air_t if powder_t is None else powder_t, 1, powder_key, "degC", notes)
     mv_t = _quantity(rf, "mv_temperature", "rifle", "temperature", "degC")
+    if trued_t is not None:  # the trued muzzle velocity holds at the truing's powder temperature
+        mv_t = trued_t - 273.15
     p.c_zero_temperature = (
         p.c_zero_p_temperature if mv_t is None else _fit(mv_t, 1, "rifle.mv_temperature", "degC", notes)
     )
@@ -594,11 +700,52 @@ def from_profile_dict(data: dict) -> tuple[A7pProfile, list[str]]:
     p.switches = [Switch(c_idx=UNUSED_SWITCH, zoom=1, distance=d * 100) for d in DEFAULT_SWITCH_DISTANCES_M]
 
     exported = _EXPORTED if z is not None else _EXPORTED | {f"atmosphere.{k}" for k in _ZERO_AIR}
+    exported = exported | carried | ({"truing.method", "truing.date", "truing.observations"} if carried else set())
     left = [k for k in _dotted_keys(data) if k not in exported]
+    if truing is not None:  # what [truing] changes but the file cannot hold, however the profile wrote it
+        for key, applies in (
+            ("truing.drag_scale", bool(truing.drag_scale)),
+            ("truing.sight_scale", truing.sight_scale != 1.0),
+        ):
+            if applies and key not in carried and key not in left:
+                left.append(key)
     if left:
         notes.append("not carried (the format has no field for them): " + ", ".join(left))
+    by_effect: dict[str, list[str]] = {}
+    for k in left:
+        if k in HOLD_KEYS:
+            by_effect.setdefault(HOLD_KEYS[k], []).append(k)
+    holds = tuple(f"{', '.join(keys)}: {effect}" for effect, keys in by_effect.items())
     check(p, writing=True)
-    return p, notes
+    return Export(p, tuple(notes), holds)
+
+
+def _scaled_drag(b: dict, p: A7pProfile, weight_gr: float, diameter_in: float, knots, notes: list[str]) -> bool:
+    """Multiply the drag ``_coefficients`` wrote by a [truing] drag scale ((Mach, factor), piecewise linear,
+    constant beyond the ends: ``drag.modulated``), as a CD table: a custom table point by point, a single G1/G7
+    BC as its standard function times the form factor i = (W/d^2)/BC. BC bands cannot be scaled (False)."""
+    factor = modulated(lambda mach: 1.0, 0.0, (), knots)
+    model = str(b.get("drag_model", "")).upper()
+    if BC_TYPES[p.bc_type] == "CUSTOM":
+        rows = _rows_used(p)
+        machs, cds = [r.mv / 10000 for r in rows], [r.bc_cd / 10000 for r in rows]
+    elif len(p.coef_rows) == 1 and model in ("G1", "G7"):
+        form = (weight_gr / 7000.0 / diameter_in**2) / (p.coef_rows[0].bc_cd / 10000)
+        machs, cds = (list(v) for v in standard_table(model))
+        cds = [form * c for c in cds]
+    else:
+        return False
+    order = sorted(zip(machs, cds))
+    machs, cds = [m for m, _ in order], [c for _, c in order]
+    cd = interpolator(machs, cds)
+    inside = [m for m, _ in knots if machs[0] < m < machs[-1] and all(abs(m - x) > 1e-4 for x in machs)]
+    points = sorted(set(machs) | set(inside))
+    _cd_rows(p, points, [cd(m) * factor(m) for m in points], "truing.drag_scale")
+    notes.append(
+        f"truing.drag_scale: the trued drag written as a CD table of {len(points)} points (the drag "
+        f"{'table' if model == 'CUSTOM' else f'{model} x the form factor'} times the scale)"
+    )
+    return True
 
 
 def _dotted_keys(data: dict) -> list[str]:

@@ -118,6 +118,7 @@ class Wind:
     zones: tuple[WindZone, ...] = ()  # later winds along the range; ``speed``/``direction`` blow before
     # (speed SD m/s, direction SD rad) of each zone as [[wind.zones]] gives them (Monte Carlo), None where not
     zone_sds: tuple[tuple[float | None, float | None], ...] = ()
+    direction_stated: bool = True  # False: no [wind] from (nor --wind-from); ``direction`` is then a default
 
     def at_muzzle(self) -> tuple[float, float]:
         """(speed, from) of the wind at the muzzle (a zone from 0 replaces the plain wind)."""
@@ -233,6 +234,18 @@ class Truing:
     @property
     def empty(self) -> bool:
         return self.muzzle_velocity is None and not self.drag_scale and self.sight_scale == 1.0
+
+    @property
+    def powder_temperature(self) -> float | None:
+        """The powder temperature the trued muzzle velocity holds at (K): the mean of its observations' (the
+        powder taken at the air's where none is recorded); None when no observation records one."""
+        temps = [
+            o.conditions.get("powder_temperature", o.conditions.get("temperature"))
+            for o in self.observations
+            if o.used_for in ("mv", "fit", "mv+drag", "")
+        ]
+        temps = [t for t in temps if t is not None]
+        return sum(temps) / len(temps) if temps else None
 
 
 @dataclass(frozen=True)

@@ -132,7 +132,8 @@ def _complete(data: dict, prof) -> None:
     at.setdefault("humidity", 0)
     w = data.setdefault("wind", {})
     w.setdefault("speed", f"0 {system.unit('wind')}")
-    w.setdefault("from", "12 oclock")  # 0 rad, the parser's default direction
+    # no default "from": a wind direction left unstated stays unstated (Monte Carlo then takes a wind-speed
+    # error as a crosswind, not along the head wind the parser's default direction would be)
     t = data.setdefault("table", {})
     t.setdefault("units", prof.table.units)
     if "ranges" not in t:
@@ -155,11 +156,14 @@ def new_profile(
     unsets: list[str],
     bullet: Optional[dict] = None,
     keep_aero: bool = False,
+    keep_truing: bool = False,
 ) -> _Written:
     """The TOML text of a new profile: from ``from_`` (a profile name or file) or, without it, from
     :func:`blank`; ``--unset`` keys removed, ``--set`` keys applied; ``bullet`` (a bullet-library row's
     [bullet] keys) replaces the whole [bullet] table first. Changing the bullet's weight, diameter or length
-    drops the old bullet's measured tables unless ``keep_aero``."""
+    drops the old bullet's measured tables unless ``keep_aero``. The base profile's [truing] is dropped unless
+    ``keep_truing`` (or a --set of a truing key): it was trued for that rifle and load, and its muzzle velocity
+    would silently override a new one."""
     import datetime as dt
     import tomllib
 
@@ -235,6 +239,18 @@ def new_profile(
                 "[bullet.geometry] (--set bullet.geometry.ogive_length=... etc.) for the coning-theory "
                 "corrections (until then tables use Litz's rules), or --keep-aero to keep them"
             )
+    if (
+        from_ is not None
+        and isinstance(data.get("truing"), dict)
+        and not keep_truing
+        and not any(c.startswith("truing.") for c in changed)
+    ):
+        old = data.pop("truing")
+        what = [k for k in ("muzzle_velocity", "drag_scale", "sight_scale") if k in old]
+        warnings.append(
+            f"dropped [truing] ({', '.join(what) or 'empty'}): {base_name} was trued for its own rifle and "
+            "load, and a trued muzzle velocity would override the one you give; --keep-truing keeps it"
+        )
     data["name"] = name
     if "description" not in changed:
         data["description"] = (
@@ -421,10 +437,12 @@ def import_a7p(raw: bytes, source: str) -> _Written:
     from . import __version__, a7p
     from . import profile as P
 
+    name = Path(source).name  # the file's name only: the written profile names no folder of this machine
     try:
         data, notes = a7p.to_profile_dict(a7p.decode(raw))
     except a7p.A7pError as exc:
         raise a7p.A7pError(f"{source}: {exc}") from None
+    data.setdefault("description", f"{data['name']}: imported from {name}")
     doc, pending, more = for_this_parser(data)
     check = copy.deepcopy(doc)
     missing_length = "length" not in check["bullet"]
@@ -432,10 +450,19 @@ def import_a7p(raw: bytes, source: str) -> _Written:
         diameter = U.parse(check["bullet"]["diameter"], "length")
         check["bullet"]["length"] = f"{4 * diameter} m"
         pending.append('[bullet] length = "?"  (not in the a7p file: measure the bullet; Sg needs it)')
-    profile = P.parse_profile(check, source)
-    header = [
-        f"Imported from {source} by `coning profile import` (coning {__version__}, {dt.date.today().isoformat()})."
-    ]
+    try:
+        profile = P.parse_profile(check, name)
+    except ProfileError as exc:  # the file decodes, but what it holds is no usable profile: say what
+        problems = []
+        for line in exc.problems:
+            line = line.removeprefix(f"{name}: ")
+            key = line.split(":")[0]
+            field = a7p.FIELD_OF_KEY.get(key)
+            problems.append(f"{line} (the file's {field})" if field else line)
+        raise a7p.A7pError(
+            f"{source}: the a7p file decodes, but the profile it holds cannot be used: " + "; ".join(problems)
+        ) from None
+    header = [f"Imported from {name} by `coning profile import` (coning {__version__}, {dt.date.today().isoformat()})."]
     header += ["Not carried from the a7p file:"] + [f"  {n}" for n in notes] if notes else []
     text = document_text(header, doc, pending)
     return _Written(text, None if missing_length else profile, [*notes, *more])

@@ -10,6 +10,7 @@ from ..profile import MAX_WIND
 from .common import (
     ColumnsOpt,
     FormatOpt,
+    JumpMethodOpt,
     ProfileArg,
     ScfOpt,
     SgOpt,
@@ -29,6 +30,9 @@ from .hunting import options as hunting_options
 from .truing import TruingUncertaintyOpt
 
 VIEW_DRIFT_ORDER = ("mpm", "scf", "paper", "litz")  # coning drift's columns: the physical one first
+VerboseOpt = Annotated[
+    bool, typer.Option("--verbose", "-v", help="Add the intermediates and what each method is to the answer.")
+]
 
 
 def register(app, profile_app) -> None:
@@ -104,9 +108,10 @@ def register(app, profile_app) -> None:
         fmt: FormatOpt = "table",
         columns: ColumnsOpt = None,
         sg: SgOpt = None,
+        verbose: VerboseOpt = False,
         overrides: dict = None,
     ):
-        """Gyroscopic stability, epicyclic rates and coning geometry of the bullet.
+        """Gyroscopic stability, epicyclic rates and coning geometry of the bullet: the verdict first.
 
         Example: coning stability --at 600yd --format json
         """
@@ -122,7 +127,7 @@ def register(app, profile_app) -> None:
             raise UsageProblem(f"--coning-angle: expected degrees between 0 and 90, got {coning_angle!r}")
         st, row = solution.stability(prof, sg=sg, at_range=at_range, coning_angle=math.radians(coning_angle))
         along = solution.dynamic_along(prof, prof.table.ranges) if st.dynamic is not None else None
-        tab, doc = views.stability(st, row, prof, out, along)
+        tab, doc = views.stability(st, row, prof, out, along, verbose=verbose or fmt != "table")
         emit([tab], fmt, doc, columns)
 
     @app.command("twist")
@@ -138,9 +143,11 @@ def register(app, profile_app) -> None:
         fmt: FormatOpt = "table",
         columns: ColumnsOpt = None,
         sg: SgOpt = None,
+        verbose: VerboseOpt = False,
         overrides: dict = None,
     ):
-        """Twist for hyper-stable flight (paper Eq 93) beside Miller's and Greenhill's rules.
+        """The twist to choose (Miller's rule) first, then the twist for hyper-stable flight (paper Eq 93) and
+        Greenhill's rule.
 
         Example: coning twist --target-sg 1.5 --target-sg 3
         """
@@ -154,7 +161,7 @@ def register(app, profile_app) -> None:
             raise UsageProblem("--target-sg: expected finite values above 0")
         prof, out = load(profile, overrides, units)
         tr = solution.twist(prof, e=e, target_sgs=sgs, sg=sg)
-        tab, doc = views.twist(tr, prof, out)
+        tab, doc = views.twist(tr, prof, out, verbose=verbose or fmt != "table")
         emit([tab], fmt, doc, columns)
 
     @app.command("jump")
@@ -173,14 +180,20 @@ def register(app, profile_app) -> None:
         fmt: FormatOpt = "table",
         columns: ColumnsOpt = None,
         sg: SgOpt = None,
+        jump_method: JumpMethodOpt = None,
+        verbose: VerboseOpt = False,
         overrides: dict = None,
     ):
-        """Crosswind aerodynamic jump by the coning theory, its firing-point variant, McCoy and Litz.
+        """Crosswind aerodynamic jump: the one the range tables apply first, then the coning theory, its
+        firing-point variant, McCoy and Litz side by side.
 
         Example: coning jump --wind 10
         """
         from .. import solution
+        from .. import table as T
         from ..output import views
+
+        check_methods(jump_method, None)
 
         prof, out = load(profile, overrides, units)
         # the jump happens at the muzzle: the wind there (a wind zone from 0 replaces the plain wind)
@@ -200,7 +213,8 @@ def register(app, profile_app) -> None:
         ranges = parse_ranges(range_, out.system, default)
         st = solution.stability(prof, sg=sg)[0]
         results = [solution.jump(prof, speed, d, sg=sg, stab=st) for d in directions]
-        tabs, doc = views.jump(results, ranges, prof, out)
+        method = jump_method or prof.methods.jump_method or T.DEFAULT_JUMP_METHOD  # as table.corrections chooses
+        tabs, doc = views.jump(results, ranges, prof, out, method=method, verbose=verbose)
         emit(tabs, fmt, doc, columns)
 
     @app.command("drift")
@@ -216,6 +230,7 @@ def register(app, profile_app) -> None:
         fmt: FormatOpt = "table",
         columns: ColumnsOpt = None,
         sg: SgOpt = None,
+        verbose: VerboseOpt = False,
         overrides: dict = None,
     ):
         """Yaw of repose and spin drift from the bore line: the modified point mass, the ScF, the paper's Eqs
@@ -224,6 +239,7 @@ def register(app, profile_app) -> None:
         Example: coning drift m118lr-175 --method mpm --range 1000 --format json
         """
         from .. import solution
+        from .. import table as T
         from ..output import views
 
         check_choice(method, (*VIEW_DRIFT_ORDER, *solution.DRIFT_METHOD_ALIASES, "all"), "--method")
@@ -234,7 +250,8 @@ def register(app, profile_app) -> None:
         dr = solution.drift(prof, ranges, sg=sg, scf=chosen if chosen is not None else "mpm")
         methods = list(VIEW_DRIFT_ORDER) if method == "all" else [solution.drift_method_name(method)]
         dynamic = solution.dynamic_along(prof, ranges) or ()
-        tabs, doc = views.drift(dr, prof, out, methods, dynamic)
+        applied = solution.drift_method_name(prof.methods.drift_method or T.DEFAULT_DRIFT_METHOD)
+        tabs, doc = views.drift(dr, prof, out, methods, dynamic, applied=applied, verbose=verbose or fmt != "table")
         emit(tabs, fmt, doc, columns)
 
     # --- profiles ---------------------------------------------------------------------------------
