@@ -112,7 +112,8 @@ def test_search_without_a_match():
 def test_profile_from_library_has_the_library_bc_and_weight():
     (row,) = [r for r in B.search("26333") if r.company == "Hornady"]
     keys, notes = B.profile_dict(row)
-    assert "length" not in keys and any("Sg" in n for n in notes)
+    assert "length" not in keys and any("estimated from the weight and the construction" in n for n in notes)
+    assert keys["construction"] == "vld"  # an ELD Match: the name says
     assert keys["drag_model"] == "G7" and keys["bc"] == 0.351 and keys["bc_atmosphere"] == "icao"
     bullet = {k: v for k, v in keys.items() if k != "bc_atmosphere"} | {"length": "1.43 in"}
     data = {

@@ -181,9 +181,10 @@ def test_profile_new_with_an_ambiguous_bullet_lists_the_candidates(run, tmp_path
     assert not (tmp_path / "config" / "coning" / "profiles" / "mine.toml").exists()
 
 
-def test_profile_new_with_a_bullet_asks_for_its_length(run):
+def test_profile_new_with_a_bullet_asks_for_what_has_no_default_at_once(run):
     code, _, err = run("profile", "new", "mine", "--bullet", "hornady 26333")
-    assert code == 2 and "bullet.length" in err and "Sg" in err and err.count("\n") == 1
+    assert code == 2 and "needs rifle.muzzle_velocity" in err and "needs rifle.twist:" in err
+    assert "bullet.length" not in err and "sight_height" not in err and "zero_range" not in err
 
 
 def test_profile_new_with_a_bullet_has_the_library_bc_and_weight(run, tmp_path):
@@ -204,7 +205,9 @@ def test_profile_new_with_a_bullet_has_the_library_bc_and_weight(run, tmp_path):
     assert prof.bullet.drag_model == "G7" and prof.bullet.bc == pytest.approx(bc_si(row.bc_g7), rel=1e-12)
     assert prof.bullet.mass == pytest.approx(row.weight_gr * 0.45359237 / 7000, rel=1e-12)
     assert prof.bullet.diameter == pytest.approx(row.diameter_in * 0.0254, rel=1e-12)
-    assert prof.bullet.geometry is None and prof.bullet.inertia is None  # nothing left of the base's bullet
+    # nothing left of the base's bullet: the shape and inertias are estimated from the construction
+    assert prof.bullet.estimated("geometry") and prof.bullet.estimated("inertia") and prof.bullet.aero is None
+    assert prof.bullet.construction == "vld" and not prof.bullet.estimated("length")
     assert "G1 0.697" in err
 
 

@@ -200,14 +200,13 @@ def test_new_without_from_starts_blank_and_asks(coning, tmp_path):
     for key in (
         "bullet.weight",
         "bullet.diameter",
-        "bullet.length",
         "bullet.bc",
         "rifle.muzzle_velocity",
         "rifle.twist",
-        "rifle.sight_height",
-        "rifle.zero_range",
     ):
         assert f"needs {key}: --set '{key}=" in p.stderr, key
+    for key in ("bullet.length", "rifle.sight_height", "rifle.zero_range", "rifle.twist_direction"):
+        assert key not in p.stderr, key  # estimated, or a conventional default (issue 20)
     sets = [
         f"{k}={v}"
         for k, v in {
@@ -332,7 +331,6 @@ def test_validate_lists_every_problem_at_once(coning, tmp_path):
         "bullet.colour",
         "rifle.muzzle_velocity",
         "rifle.twist_direction",
-        "rifle.zero_range",
         "wind.from",
     ]
     for key in expected:

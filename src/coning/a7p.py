@@ -308,7 +308,10 @@ def to_profile_dict(p: A7pProfile) -> tuple[dict, list[str]]:
     if p.b_length:
         bullet["length"] = f"{_decimal(p.b_length, 1000)} in"
     else:
-        notes.append("bullet length: not in the file; set [bullet] length: the stability factor Sg needs it")
+        notes.append(
+            "bullet length: not in the file; estimated from the weight and construction (docs/estimation.md) "
+            "until you set [bullet] length"
+        )
     model = BC_TYPES[p.bc_type]
     bullet["drag_model"] = model
     rows = _rows_used(p)

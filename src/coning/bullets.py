@@ -232,16 +232,24 @@ def profile_dict(row: BulletRow) -> tuple[dict, list[str]]:
     G7 when the maker publishes it (the better model for the long boat-tail bullets it is given for), else
     G1, else Sierra's G1 bands as ``bc_bands`` (each BC applies above its speed). ``bc_atmosphere`` is "asm"
     for Sierra, who state their BCs in the Army Standard Metro atmosphere, else "icao". The library has no
-    bullet lengths, so ``length`` is absent and a note asks for it.
+    bullet lengths, so ``length`` is absent (estimated from the weight and ``construction``, which the maker's
+    product name or the BC type gives) and a note says so.
     """
     if row.weight_gr is None:
         raise BulletDataError(
             f"{row.description}: the library has no weight for this bullet; give the weight in the profile yourself"
         )
+    from .construction import default_construction
+
     keys: dict = {"name": row.description, "weight": f"{row.weight_gr:g} gr", "diameter": f"{row.diameter_in:g} in"}
+    construction, why = default_construction(
+        "G7" if row.bc_g7 is not None else "G1", f"{row.company} {row.product_name} {row.description}"
+    )
+    keys["construction"] = construction
     notes = [
-        "bullet.length: not in the library; measure it and set [bullet] length: the stability factor Sg "
-        "(and so spin drift and the twist check) needs it"
+        f"bullet.length: the makers do not publish it; estimated from the weight and the construction "
+        f"({construction}, {why}), with its uncertainty (docs/estimation.md): measure a bullet and set "
+        "[bullet] length to replace the estimate"
     ]
     if row.bc_g7 is not None:
         keys |= {"drag_model": "G7", "bc": row.bc_g7}

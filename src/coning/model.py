@@ -58,6 +58,16 @@ class Bullet:
     bc_bands: tuple[tuple[float, float], ...] = ()
     bc_atmosphere: str = "icao"  # the BCs as given were referenced to "icao" or "asm"; bc/bc_bands are ICAO
     drag_table_file: str | None = None  # where drag_table came from, when a CSV file
+    # Estimated from weight, diameter and construction (coning.construction, docs/estimation.md): the
+    # construction template's name (given or defaulted) and, per estimated key ("length", "geometry",
+    # "inertia"), why; a key absent here is measured or given. length_sd: the estimated length's 1 SD (m).
+    construction: str | None = None
+    estimates: tuple[tuple[str, str], ...] = ()
+    length_sd: float = 0.0
+
+    def estimated(self, key: str) -> str | None:
+        """Why ``key`` ("length", "geometry", "inertia") is an estimate, or None when it is given."""
+        return dict(self.estimates).get(key)
 
     @property
     def length_cal(self) -> float:

@@ -20,7 +20,7 @@ from . import powder as _powder
 from . import units as U
 from .atmosphere import Air, asm_to_icao_bc, icao, speed_of_sound
 from .drag import STANDARD_MODELS, bc_si
-from .errors import ProfileError  # noqa: F401 (re-exported)
+from .errors import InputError, ProfileError  # noqa: F401 (re-exported)
 from .inputs import twist_text  # noqa: F401 (re-exported)
 from .model import (  # noqa: F401 (re-exported)
     DRIFT_METHOD_ALIASES,
@@ -66,6 +66,7 @@ _SCHEMA: dict[str, Any] = {
         "weight": ("q", "mass"),
         "diameter": ("q", "length"),
         "length": ("q", "length"),
+        "construction": "str",
         "drag_model": "str",
         "bc": "num",
         "max_spin": ("q", "spin"),
@@ -141,8 +142,15 @@ _SCHEMA: dict[str, Any] = {
 }
 
 _REQUIRED = {
-    "bullet": ("weight", "diameter", "length", "drag_model"),
-    "rifle": ("twist", "twist_direction", "sight_height", "zero_range"),  # muzzle_velocity: unless mv_table
+    "bullet": ("weight", "diameter", "drag_model"),  # length: estimated from the construction when absent
+    "rifle": ("twist",),  # muzzle_velocity: unless mv_table; RIFLE_DEFAULTS fill the conventional keys
+}
+
+# Rifle keys with a conventional value, taken with a note when a profile has none (issue 20).
+RIFLE_DEFAULTS = {
+    "twist_direction": ("right", "right-hand twist, as nearly every rifle"),
+    "sight_height": ("1.5 in", "a scope in low rings"),
+    "zero_range": ("100 yd", "the usual zero"),
 }
 
 
@@ -339,10 +347,20 @@ def parse_profile(data: dict, source: str, origins: dict[str, str] | None = None
 
     aero = _aero_table(r, b.get("aero"))
 
+    construction, estimates, length_sd = _construction(r, b, model)
+    if construction is not None and None not in (mass, diameter):
+        length, geometry, inertia, length_sd = _estimate(
+            r, b, mass, diameter, length, geometry, inertia, construction, estimates
+        )
+
     if bc is not None:
         bc = r.bounded("bullet.bc", bc, b.get("bc"))
 
     rf = _require(r, data, "rifle")
+    for k, (value, _why) in RIFLE_DEFAULTS.items():
+        if k not in rf:
+            rf = {**rf, k: value}
+            defaults.append(f"rifle.{k}")
     mv = r.bounded(
         "rifle.muzzle_velocity",
         r.quantity(rf, "muzzle_velocity", "rifle.", "velocity", sign="positive"),
@@ -427,6 +445,9 @@ def parse_profile(data: dict, source: str, origins: dict[str, str] | None = None
             bc_atmosphere=bc_atmosphere,
             drag_table_file=drag_file if isinstance(drag_file, str) else None,
             drag_hold=drag_hold,
+            construction=construction,
+            estimates=tuple(estimates),
+            length_sd=length_sd,
         )
     if drag_table is not None and conditions is not None and air is not None and not drag_hold:
         muzzle_mach = conditions.velocity / speed_of_sound(air)
@@ -612,6 +633,56 @@ def _geometry(r: _Reader, g, length: float | None, diameter: float | None, defau
             else:
                 geometry = Geometry(average_density=dens, **vals)
     return geometry
+
+
+def _construction(r: _Reader, b: dict, model: str | None) -> tuple[str | None, list, float]:
+    """[bullet] construction: the template the estimates use (given, or from the bullet's name and BC type)."""
+    from . import construction as C
+
+    given = b.get("construction")
+    estimates: list[tuple[str, str]] = []
+    if given is not None:
+        if not isinstance(given, str) or given.lower() not in C.CONSTRUCTIONS:
+            r.problem("bullet.construction", f"expected one of {', '.join(C.CONSTRUCTIONS)}, got {given!r}")
+            return None, estimates, 0.0
+        name = given.lower()
+        estimates.append(("construction", "given"))
+    else:
+        name, why = C.default_construction(model or "G1", str(b.get("name", "")))
+        estimates.append(("construction", why))
+    return name, estimates, 0.0
+
+
+def _estimate(r: _Reader, b: dict, mass, diameter, length, geometry, inertia, construction: str, estimates: list):
+    """What the profile does not give, estimated from weight, diameter and construction (docs/estimation.md):
+    the length (with its uncertainty), the geometry and the moments of inertia. Given values always win."""
+    from . import construction as C
+
+    t = C.CONSTRUCTIONS[construction]
+    length_sd = 0.0
+    why = f"estimated from construction ({construction})"
+    if length is None:
+        if "length" in b:  # given but refused: nothing to estimate from
+            return length, geometry, inertia, length_sd
+        length, length_sd = C.estimate_length(mass, diameter, t)
+        estimates.append(
+            (
+                "length",
+                f"{why}: weight / the construction's density, ± {100 * length_sd / length:.1f} % (1 SD); "
+                "measure the bullet and set bullet.length",
+            )
+        )
+    if geometry is None:
+        try:
+            geometry = C.geometry_for(mass, diameter, length, t)
+        except InputError as exc:
+            r.problem("bullet.length", str(exc).removeprefix("bullet.length: "))
+            return None, None, inertia, length_sd
+        estimates.append(("geometry", f"{why}: the template's shape, ogive fitted to the weight"))
+        if inertia is None:
+            inertia = C.mass_properties(geometry, mass, diameter, length / diameter, C.tip_of(t))[0]
+            estimates.append(("inertia", f"{why}: the shape's solid of revolution at the weight"))
+    return length, geometry, inertia, length_sd
 
 
 def _inertia(r: _Reader, it) -> Inertia | None:

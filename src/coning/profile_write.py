@@ -27,15 +27,11 @@ _OF_THE_BULLET = (*_MEASURED, "bullet.max_spin")  # what belongs to one bullet a
 NEEDED = {
     "bullet.weight": "168 gr",
     "bullet.diameter": "0.308 in",
-    "bullet.length": "1.226 in",
     "bullet.drag_model": "G7",
     "bullet.bc": "0.218",
     "rifle.muzzle_velocity": "2700 ft/s",
     "rifle.twist": "1:10",
-    "rifle.twist_direction": "right",
-    "rifle.sight_height": "1.5 in",
-    "rifle.zero_range": "100 yd",
-}
+}  # bullet.length is estimated, rifle.twist_direction, sight_height and zero_range default (docs/estimation.md)
 
 
 def blank() -> dict:
@@ -245,12 +241,6 @@ def new_profile(
     pending: list[str] = []
     unread: list[str] = []
     if bullet is not None:
-        if "length" not in data["bullet"]:
-            raise UsageProblem(
-                f"bullet.length: the bullet library has no lengths; measure "
-                f"{bullet.get('name', 'the bullet')} and give it with --set 'bullet.length=1.240 in' "
-                "(the stability factor Sg, and with it spin drift and the twist check, needs it)"
-            )
         data, pending, unread = for_this_parser(data)
     if from_ is None:
         given = data.get("bullet") if isinstance(data.get("bullet"), dict) else {}
@@ -412,8 +402,8 @@ def document_text(header: list[str], doc: dict, pending: list[str]) -> str:
 def import_a7p(raw: bytes, source: str) -> _Written:
     """A TOML profile from the bytes of an a7p file; ``warnings`` lists what could not be carried.
 
-    The profile is checked before it is returned; a file without a bullet length gives a profile that asks
-    for it (checked with a stand-in length, which is not written).
+    The profile is checked before it is returned; a file without a bullet length gives a profile whose length
+    is estimated from the weight and construction (docs/estimation.md).
     """
     import copy
     import datetime as dt
@@ -427,15 +417,10 @@ def import_a7p(raw: bytes, source: str) -> _Written:
         raise a7p.A7pError(f"{source}: {exc}") from None
     doc, pending, more = for_this_parser(data)
     check = copy.deepcopy(doc)
-    missing_length = "length" not in check["bullet"]
-    if missing_length:
-        diameter = U.parse(check["bullet"]["diameter"], "length")
-        check["bullet"]["length"] = f"{4 * diameter} m"
-        pending.append('[bullet] length = "?"  (not in the a7p file: measure the bullet; Sg needs it)')
-    profile = P.parse_profile(check, source)
+    profile = P.parse_profile(check, source)  # without a length, the length is estimated (docs/estimation.md)
     header = [
         f"Imported from {source} by `coning profile import` (coning {__version__}, {dt.date.today().isoformat()})."
     ]
     header += ["Not carried from the a7p file:"] + [f"  {n}" for n in notes] if notes else []
     text = document_text(header, doc, pending)
-    return _Written(text, None if missing_length else profile, [*notes, *more])
+    return _Written(text, profile, [*notes, *more])

@@ -34,6 +34,7 @@ class Session:
     failure: Optional[tuple[str, str, int]] = None  # (code, message, exit status) of a reported error
     command: str = ""  # the command's words joined by dots ("table", "profile.show"): its JSON schema's name
     truing: bool = True  # apply the profile's [truing] (--no-truing: ignore it)
+    profile: object = None  # the profile load() read: emit() states what of it is estimated
 
 
 _SESSION: contextvars.ContextVar[Session] = contextvars.ContextVar("coning_session")
@@ -358,6 +359,7 @@ def load(ref: Optional[str], overrides: dict, units: Optional[str]):
         system = base.table.units if base is not None else "imperial"
     prof = P.load(ref, overrides_from(overrides, system), truing=session().truing)
     session().system = units or prof.table.units
+    session().profile = prof
     return prof, output_units(session().system)
 
 
@@ -412,6 +414,17 @@ def emit(tabs, fmt, doc, columns: Optional[str] = None):
         render.resolve_columns(tabs, columns)
     except InputError as exc:
         raise UsageProblem(f"--columns: {exc}") from None
+    prof = session().profile
+    if prof is not None and tabs:  # what is estimated, in every result's footer and document (issue 20)
+        from ..output import views
+
+        out = output_units(session().system)
+        for line in views.estimate_notes(prof, out):
+            if line not in tabs[-1].footer:
+                tabs[-1].footer.append(line)
+        est = views.estimate_doc(prof, out)
+        if est is not None and fmt == "json" and doc is not None:
+            doc = {**doc, "estimates": est}
     if fmt == "json":
         doc = document(doc if doc is not None else {"rows": render.json_rows(tabs[0])})
     text = render.emit(tabs, fmt, doc, columns=columns, quiet=quiet())

@@ -393,6 +393,74 @@ def drag_notes(profile, low: float | None = None) -> list[str]:
     return [note] if note else []
 
 
+RIFLE_DEFAULT_KEYS = ("rifle.twist_direction", "rifle.sight_height", "rifle.zero_range")
+
+
+def estimate_notes(profile, out: Out) -> list[str]:
+    """The footer lines of a result on a bullet estimated from its construction (docs/estimation.md): what is
+    estimated and the uncertainty it puts on Sg, spin drift and jump; and the rifle keys taken by default."""
+    from .. import estimation
+
+    b, lines = profile.bullet, []
+    what = [k for k in ("length", "geometry", "inertia") if b.estimated(k)]
+    if what:
+        names = {"length": "length", "geometry": "shape (CLα, CDα²)", "inertia": "Ix, Iy"}
+        unc = estimation.uncertainty(profile)
+        text = f"estimated from construction {b.construction} ({b.estimated('construction')}): " + ", ".join(
+            names[k]
+            + (
+                f" {out('small', b.length):.3f} ± {out('small', b.length_sd):.3f} {out.unit('small')}"
+                if k == "length"
+                else ""
+            )
+            for k in what
+        )
+        if unc is not None:
+            text += (
+                f"; Sg {unc['sg']:.2f} ± {unc['sg_sd']:.2f}, spin drift ± {100 * unc['spin_drift_sd']:.0f} %, "
+                f"jump ± {100 * unc['jump_sd']:.0f} % (the estimate's spread on the bundled bullets, "
+                "docs/estimation.md)"
+            )
+        lines.append(text)
+    taken = [k for k in RIFLE_DEFAULT_KEYS if k in profile.defaults]
+    if taken:
+        rf = profile.rifle
+        shown = {
+            "rifle.twist_direction": "right" if rf.twist_sign > 0 else "left",
+            "rifle.sight_height": f"{out('small', rf.sight_height):g} {out.unit('small')}",
+            "rifle.zero_range": f"{out('range', rf.zero_range):g} {out.unit('range')}",
+        }
+        lines.append("not in the profile, conventional values taken: " + ", ".join(f"{k} {shown[k]}" for k in taken))
+    return lines
+
+
+def estimate_doc(profile, out: Out) -> dict | None:
+    """The JSON ``estimates`` object of a result on an estimated bullet (docs/json.md), None when none."""
+    from .. import estimation
+
+    b = profile.bullet
+    taken = [k for k in RIFLE_DEFAULT_KEYS if k in profile.defaults]
+    sources = {f"bullet.{k}": why for k, why in b.estimates if k != "construction"}
+    if not sources and not taken:
+        return None
+    doc = {
+        "construction": b.construction,
+        "construction_source": b.estimated("construction"),
+        "sources": {**sources, **{k: "default (conventional value)" for k in taken}},
+    }
+    unc = estimation.uncertainty(profile)
+    if unc is not None:
+        doc["uncertainty"] = {
+            "sg": round(unc["sg"], 4),
+            "sg_sd": round(unc["sg_sd"], 4),
+            "spin_drift_relative_sd": round(unc["spin_drift_sd"], 4),
+            "jump_relative_sd": round(unc["jump_sd"], 4),
+            "length": round(out("small", unc["length"]), 4),
+            "length_sd": None if unc["length_sd"] is None else round(out("small", unc["length_sd"]), 4),
+        }
+    return doc
+
+
 def _kv(title: str, items: list[tuple[str, object, str, str]], footer=None, subtitle=None) -> Tabular:
     rows = [{"quantity": q, "value": v, "unit": u, "source": s} for q, v, u, s in items]
     cols = [

@@ -1,0 +1,321 @@
+"""A bullet's shape and mass properties from what a shooter knows: weight, diameter, construction, length.
+
+Each construction template (``CONSTRUCTIONS``) is a typical profile in calibers: a secant (or tangent)
+ogive nose of length ``ogive_length`` and ogive-radius ratio ``rtr`` (Rt/R, 1 = tangent) with a meplat,
+a cylindrical bearing surface, a conical boat-tail, and the construction's average density. The
+proportions are those of the makers' published drawings and of the Boatright & Ruiz geometries the
+project ships (profiles/*.toml, docs/estimation.md); the densities are those of lead (11.34 g/cm3),
+copper gilding metal (8.9) and copper (8.96) in the proportions of a jacketed or solid bullet, with the
+hollow-point cavity, as Boatright & Ruiz's ``rho_avg = 2750 gr/in^3`` for lead-core match bullets.
+
+Given a length, the ogive is lengthened or shortened so that the shape's volume times the construction's
+density is the bullet's weight (a long light bullet has a long nose); without a length, the length that
+does so with the template's own nose is the estimate. The moments of inertia are those of the solid of
+revolution at that (uniform) density: ``Ix = ∫ rho pi r^4/2 dx``, ``Iy = ∫ rho pi r^2 (r^2/4 + (x - x_cg)^2) dx``
+(McCoy MEB ch. 2, the thin-disc sum his McGYRO program's mass model makes).
+
+Pure functions of SI floats (docs/estimation.md).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .errors import InputError
+from .model import Geometry, Inertia
+from .records import dataclass
+
+GR_PER_IN3 = 0.06479891e-3 / (0.0254**3)  # kg/m^3 of 1 gr/in^3
+
+
+@dataclass(frozen=True)
+class Template:
+    name: str
+    description: str
+    ogive_length: float  # calibers, the nose as drawn (tip to the bearing surface)
+    rtr: float  # Rt/R: 1 = tangent ogive, below 1 secant
+    meplat_diameter: float  # calibers
+    boattail_length: float  # calibers, 0 for a flat base
+    base_diameter: float  # calibers
+    density: float  # kg/m^3 of the solid part (core and jacket)
+    source: str
+    tip_fraction: float = 0.3  # of the ogive, from the meplat: the hollow (or polymer) tip
+    tip_density: float = 0.3  # the tip's density relative to the solid part (jacket wall only, or polymer)
+
+
+_LEAD_CORE = (
+    "lead core and gilding-metal jacket 2620 gr/in^3 (the five bundled bullets' drawn shapes and weights: "
+    "2620 +- 40, docs/estimation.md), the hollow front 30 % of the ogive at 0.3 of it"
+)
+
+CONSTRUCTIONS: dict[str, Template] = {
+    t.name: t
+    for t in (
+        Template(
+            "match-boattail",
+            "hollow-point boat-tail match bullet (Sierra MatchKing, Nosler RDF, Lapua Scenar)",
+            2.25,
+            0.90,
+            0.22,
+            0.50,
+            0.77,
+            2620 * GR_PER_IN3,
+            "Boatright & Ruiz's 168 gr SMK (L_N 2.26, RTR 0.90, L_BT 0.51, D_B 0.7645) and the 175 and 77 gr "
+            "SMK drawings; " + _LEAD_CORE,
+        ),
+        Template(
+            "vld",
+            "very-low-drag secant-ogive boat-tail (Berger VLD, Hornady ELD-M and A-Tip)",
+            3.20,
+            0.55,
+            0.15,
+            0.65,
+            0.77,
+            2620 * GR_PER_IN3,
+            "the 140 gr ELD-M drawing (L_N 3.2, L_BT 0.65) and Berger's VLD drawings (Rt/R about 0.5); " + _LEAD_CORE,
+        ),
+        Template(
+            "hybrid",
+            "hybrid tangent-secant ogive boat-tail (Berger Hybrid, Sierra 300 gr SMK)",
+            2.60,
+            0.75,
+            0.18,
+            0.55,
+            0.78,
+            2620 * GR_PER_IN3,
+            "the 300 gr SMK drawing (L_N 2.60, L_BT 0.55) and Berger's Hybrid drawings; " + _LEAD_CORE,
+        ),
+        Template(
+            "tangent-boattail",
+            "tipped or soft-point tangent-ogive boat-tail hunting bullet (SST, AccuBond, GameKing)",
+            2.00,
+            1.00,
+            0.12,
+            0.40,
+            0.82,
+            2550 * GR_PER_IN3,
+            "makers' drawings of hunting boat-tails (tangent ogive, short boat-tail); lead core, thicker jacket "
+            "and a polymer tip: 2550 gr/in^3 (the lead-core 2620 less the thicker copper)",
+        ),
+        Template(
+            "flat-base",
+            "tangent-ogive flat-base bullet (soft point, flat-base match)",
+            1.80,
+            1.00,
+            0.15,
+            0.0,
+            1.0,
+            2700 * GR_PER_IN3,
+            "makers' drawings of flat-base spitzers; lead core, gilding-metal jacket, exposed lead tip: 2700 gr/in^3",
+            0.25,
+            0.8,
+        ),
+        Template(
+            "round-nose",
+            "round-nose flat-base bullet",
+            1.00,
+            1.00,
+            0.45,
+            0.0,
+            1.0,
+            2850 * GR_PER_IN3,
+            "makers' drawings of round-nose soft points; mostly lead: 2850 gr/in^3",
+            0.0,
+            1.0,
+        ),
+        Template(
+            "monolithic-boattail",
+            "solid copper boat-tail (Barnes TTSX/LRX, Hornady CX)",
+            2.20,
+            0.90,
+            0.12,
+            0.50,
+            0.80,
+            2200 * GR_PER_IN3,
+            "makers' drawings of monolithic boat-tails; copper 8.96 g/cm3 (2265 gr/in^3) less the nose cavity: "
+            "2200 gr/in^3",
+        ),
+        Template(
+            "monolithic-flat-base",
+            "solid copper flat-base bullet (Barnes TSX FB)",
+            2.00,
+            1.00,
+            0.12,
+            0.0,
+            1.0,
+            2200 * GR_PER_IN3,
+            "makers' drawings of monolithic flat bases; copper less the nose cavity: 2200 gr/in^3",
+        ),
+    )
+}
+
+# The density's spread about a template's: the bundled bullets' own geometries with their weights
+# (docs/estimation.md) put it at 1.5 % (1 SD); a length from weight and construction carries it, with the
+# spread of the noses of one construction (the length estimate's error on the bundled bullets, 3.5 % RMS).
+DENSITY_SD = 0.035
+# Beyond this the weight cannot be reached by any nose of the construction at a plausible density.
+DENSITY_LIMITS = (0.80, 1.20)
+OGIVE_LIMITS = (0.8, 4.5)  # calibers: the noses of small-arms bullets
+MIN_BEARING = 0.4  # calibers of cylinder between nose and boat-tail
+N_SLICES = 400
+
+
+def default_construction(drag_model: str, product: str = "") -> tuple[str, str]:
+    """(construction, why) when a profile names none: from the maker's product name when it says, else from the
+    BC type (a G7 BC is given for long-range boat-tails, a G1 for hunting bullets)."""
+    p = product.lower()
+    for words, name in (
+        (("ttsx", "tsx", "lrx", "tac-x", " cx", "e-tip", "hammer"), "monolithic-boattail"),
+        (("vld", "eld", "a-tip", "amax", "a-max", "hpbt match", "berger"), "vld"),
+        (("hybrid",), "hybrid"),
+        (("matchking", "scenar", "smk", "match"), "match-boattail"),
+        (("round nose", "rn "), "round-nose"),
+        (("flat base", " fb"), "flat-base"),
+    ):
+        if any(w in p for w in words):
+            return name, f"from the bullet's name ({product.strip()})"
+    if drag_model.upper() == "G7":
+        return "match-boattail", "default for a G7 BC"
+    return "tangent-boattail", f"default for a {drag_model.upper()} BC"
+
+
+def _nose_circle(ln: float, rtr: float, rm: float) -> tuple[float, float, float]:
+    """Centre (a, b) and radius R (calibers) of the ogive arc from the meplat (0, rm) to (ln, 0.5)."""
+    h = 0.5 - rm
+    r_t = (ln * ln + h * h) / (2.0 * h)
+    big_r = r_t / min(max(rtr, 0.3), 1.0)
+    aa = (ln * ln + 0.25 - rm * rm) / (2.0 * ln)
+    bb = h / ln
+    qa, qb, qc = bb * bb + 1.0, -2.0 * (aa * bb + rm), aa * aa + rm * rm - big_r * big_r
+    b = (-qb - math.sqrt(qb * qb - 4.0 * qa * qc)) / (2.0 * qa)
+    return aa - bb * b, b, big_r
+
+
+def radius_profile(g: Geometry, length_cal: float, n: int = N_SLICES) -> tuple[np.ndarray, np.ndarray]:
+    """(x, r) in calibers from the tip: ogive arc, bearing cylinder, conical boat-tail."""
+    x = (np.arange(n) + 0.5) * (length_cal / n)
+    rm = g.meplat_diameter / 2.0
+    a, b, big_r = _nose_circle(g.ogive_length, g.rtr, rm)
+    nose = b + np.sqrt(np.maximum(big_r * big_r - (x - a) ** 2, 0.0))
+    bt_start = length_cal - g.boattail_length
+    tail = 0.5 - (x - bt_start) / max(g.boattail_length, 1e-12) * (0.5 - g.base_diameter / 2.0)
+    r = np.where(x < g.ogive_length, np.minimum(nose, 0.5), np.where(x > bt_start, tail, 0.5))
+    return x, r
+
+
+def _slices(g: Geometry, length_cal: float, tip: tuple[float, float]):
+    x, r = radius_profile(g, length_cal)
+    weight = np.where(x < tip[0] * g.ogive_length, tip[1], 1.0)
+    return x, r, math.pi * r * r * weight
+
+
+def volume_cal3(g: Geometry, length_cal: float, tip: tuple[float, float] = (0.0, 1.0)) -> float:
+    """The shape's volume in calibers cubed, the tip (fraction of the ogive, relative density) weighted."""
+    x, _, area = _slices(g, length_cal, tip)
+    return float(np.sum(area) * (length_cal / x.size))
+
+
+def mass_properties(
+    g: Geometry, mass: float, diameter: float, length_cal: float, tip: tuple[float, float] = (0.0, 1.0)
+) -> tuple[Inertia, float]:
+    """(Ix, Iy about the centre of gravity) of the shape at the density that gives ``mass`` (``tip``: the
+    hollow or polymer tip's share of the ogive and relative density), and the centre of gravity from the nose
+    (calibers): the thin-disc sums of the module docstring."""
+    x, r, area = _slices(g, length_cal, tip)
+    dx = length_cal / x.size
+    vol = float(np.sum(area) * dx)
+    rho = mass / (vol * diameter**3)
+    xcg = float(np.sum(area * x) * dx / vol)
+    ix = rho * float(np.sum(area * r * r / 2.0) * dx) * diameter**5
+    iy = rho * float(np.sum(area * (r * r / 4.0 + (x - xcg) ** 2)) * dx) * diameter**5
+    return Inertia(ix, iy), xcg
+
+
+def tip_of(t: Template) -> tuple[float, float]:
+    return (t.tip_fraction, t.tip_density)
+
+
+def _template_geometry(t: Template, ogive: float, length_cal: float | None = None) -> Geometry:
+    bt = t.boattail_length
+    if length_cal is not None and ogive + bt + MIN_BEARING > length_cal:
+        bt = max(0.0, min(bt, length_cal - ogive - MIN_BEARING))
+    return Geometry(
+        ogive_length=ogive,
+        meplat_diameter=t.meplat_diameter,
+        base_diameter=t.base_diameter if bt > 0 else 1.0,
+        boattail_length=bt,
+        rtr=t.rtr,
+        average_density=t.density,
+    )
+
+
+def estimate_length(mass: float, diameter: float, t: Template) -> tuple[float, float]:
+    """(length m, 1-SD uncertainty m) that gives ``mass`` with the template's nose and density; the
+    uncertainty is the length change of a ``DENSITY_SD`` density change."""
+    want = mass / (t.density * diameter**3)  # calibers^3
+    tip = tip_of(t)
+
+    def length_for(vol: float) -> float:
+        lo, hi = t.ogive_length + t.boattail_length + MIN_BEARING, 12.0
+        if volume_cal3(_template_geometry(t, t.ogive_length, lo), lo, tip) >= vol:  # a short bullet: nose shrinks
+            return lo
+        for _ in range(60):
+            mid = 0.5 * (lo + hi)
+            if volume_cal3(_template_geometry(t, t.ogive_length, mid), mid, tip) < vol:
+                lo = mid
+            else:
+                hi = mid
+        return 0.5 * (lo + hi)
+
+    length = length_for(want) * diameter
+    spread = 0.5 * (length_for(want * (1 + DENSITY_SD)) - length_for(want * (1 - DENSITY_SD))) * diameter
+    return length, spread
+
+
+def geometry_for(mass: float, diameter: float, length: float, t: Template, what: str = "bullet") -> Geometry:
+    """The template's shape with its ogive lengthened or shortened so that volume x density = ``mass``;
+    an input error, with the reason, when no nose of the construction reaches the weight at a plausible
+    density (e.g. a 175 gr .308 bullet 0.5 in or 3 in long)."""
+    length_cal = length / diameter
+    want = mass / (t.density * diameter**3)
+    lo_n = OGIVE_LIMITS[0]
+    hi_n = min(OGIVE_LIMITS[1], length_cal - MIN_BEARING)
+    if hi_n <= lo_n:
+        raise InputError(
+            f"bullet.length: {length / 0.0254:.3f} in is {length_cal:.2f} calibers, too short for any "
+            f"{t.name} bullet (nose and bearing need at least {lo_n + MIN_BEARING:.1f} calibers)"
+        )
+
+    def vol(ln: float) -> float:
+        return volume_cal3(_template_geometry(t, ln, length_cal), length_cal, tip_of(t))
+
+    v_short_nose, v_long_nose = vol(lo_n), vol(hi_n)
+    grains = mass / 0.06479891e-3
+    if want > v_short_nose:  # too heavy for its length even with the bluntest nose
+        need = mass / (v_short_nose * diameter**3)
+        if need > t.density * DENSITY_LIMITS[1]:
+            raise InputError(
+                f"bullet.length: a {diameter / 0.0254:.3f} in, {grains:.0f} gr {what} {length / 0.0254:.3f} in "
+                f"long would need an average density of {need / 1000:.1f} g/cm3, beyond a {t.name} bullet's "
+                f"{t.density / 1000:.1f} (lead is 11.3): check bullet.length and bullet.weight"
+            )
+        return _template_geometry(t, lo_n, length_cal)
+    if want < v_long_nose:  # too light for its length even with the longest nose
+        need = mass / (v_long_nose * diameter**3)
+        if need < t.density * DENSITY_LIMITS[0]:
+            raise InputError(
+                f"bullet.length: a {diameter / 0.0254:.3f} in, {grains:.0f} gr {what} {length / 0.0254:.3f} in "
+                f"long would need an average density of {need / 1000:.1f} g/cm3, far below a {t.name} "
+                f"bullet's {t.density / 1000:.1f}: check bullet.length and bullet.weight"
+            )
+        return _template_geometry(t, hi_n, length_cal)
+    lo, hi = lo_n, hi_n  # the volume falls as the nose lengthens
+    for _ in range(50):
+        mid = 0.5 * (lo + hi)
+        if vol(mid) > want:
+            lo = mid
+        else:
+            hi = mid
+    return _template_geometry(t, 0.5 * (lo + hi), length_cal)
