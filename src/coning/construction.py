@@ -151,10 +151,9 @@ CONSTRUCTIONS: dict[str, Template] = {
     )
 }
 
-# The density's spread about a template's: the bundled bullets' own geometries with their weights
-# (docs/estimation.md) put it at 1.5 % (1 SD); a length from weight and construction carries it, with the
-# spread of the noses of one construction (the length estimate's error on the bundled bullets, 3.5 % RMS).
-DENSITY_SD = 0.035
+# The length estimate's relative uncertainty: the largest error of the estimate on the five bundled bullets
+# (3.1 %, the 140 gr ELD Match; RMS 1.9 %: docs/estimation.md, tests/test_estimation.py), rounded up.
+LENGTH_SD = 0.035
 # Beyond this the weight cannot be reached by any nose of the construction at a plausible density.
 DENSITY_LIMITS = (0.80, 1.20)
 OGIVE_LIMITS = (0.8, 4.5)  # calibers: the noses of small-arms bullets
@@ -168,8 +167,8 @@ def default_construction(drag_model: str, product: str = "") -> tuple[str, str]:
     p = product.lower()
     for words, name in (
         (("ttsx", "tsx", "lrx", "tac-x", " cx", "e-tip", "hammer"), "monolithic-boattail"),
-        (("vld", "eld", "a-tip", "amax", "a-max", "hpbt match", "berger"), "vld"),
         (("hybrid",), "hybrid"),
+        (("vld", "eld", "a-tip", "amax", "a-max", "hpbt match", "berger"), "vld"),
         (("matchking", "scenar", "smk", "match"), "match-boattail"),
         (("round nose", "rn "), "round-nose"),
         (("flat base", " fb"), "flat-base"),
@@ -253,7 +252,7 @@ def _template_geometry(t: Template, ogive: float, length_cal: float | None = Non
 
 def estimate_length(mass: float, diameter: float, t: Template) -> tuple[float, float]:
     """(length m, 1-SD uncertainty m) that gives ``mass`` with the template's nose and density; the
-    uncertainty is the length change of a ``DENSITY_SD`` density change."""
+    uncertainty is ``LENGTH_SD`` of it, the estimate's record on the bundled bullets."""
     want = mass / (t.density * diameter**3)  # calibers^3
     tip = tip_of(t)
 
@@ -270,8 +269,7 @@ def estimate_length(mass: float, diameter: float, t: Template) -> tuple[float, f
         return 0.5 * (lo + hi)
 
     length = length_for(want) * diameter
-    spread = 0.5 * (length_for(want * (1 + DENSITY_SD)) - length_for(want * (1 - DENSITY_SD))) * diameter
-    return length, spread
+    return length, LENGTH_SD * length
 
 
 def geometry_for(mass: float, diameter: float, length: float, t: Template, what: str = "bullet") -> Geometry:

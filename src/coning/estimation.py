@@ -18,9 +18,13 @@ from .records import dataclass
 STRIPPED = ("geometry", "inertia", "aero")  # what a shooter does not have
 VALIDATION_RANGE = 1000 * YARD  # the issue's "last range": spin drift and jump at 1000 yd
 
-# 1-SD relative uncertainty of each estimated result: the root-mean-square of the relative differences of the
-# validation table (docs/estimation.md, tests/test_estimation.py recomputes it), rounded up to 0.5 %.
-UNCERTAINTY = {"sg": 0.025, "ix": 0.035, "iy": 0.075, "spin_drift": 0.08, "jump": 0.045}
+# The relative uncertainty of each estimated result: the largest relative difference of the validation tables
+# (docs/estimation.md; tests/test_estimation.py recomputes them), rounded up to 0.5 %, used as a standard
+# uncertainty (with five bullets the largest difference is about 1.2 SD of their spread: a cautious 1 SD).
+# UNCERTAINTY: the length given (the table of item 6 of issue 20); UNCERTAINTY_NO_LENGTH: the length
+# estimated too (the second table), what a bullet from the library or an a7p file without a length carries.
+UNCERTAINTY = {"sg": 0.035, "ix": 0.025, "iy": 0.05, "spin_drift": 0.05, "jump": 0.055}
+UNCERTAINTY_NO_LENGTH = {"sg": 0.09, "spin_drift": 0.115, "jump": 0.12}
 
 
 @dataclass(frozen=True)
@@ -58,18 +62,24 @@ def _numbers(profile: Profile) -> dict:
     }
 
 
-def compare(data: dict, source: str) -> Comparison:
-    """One bundled profile: its numbers as given and with STRIPPED removed."""
+def compare(data: dict, source: str, *, length: bool = True) -> Comparison:
+    """One bundled profile: its numbers as given and with STRIPPED removed (and the length too when
+    ``length`` is False: then ``values`` has the length as well)."""
     from . import profile as P
 
     given = P.parse_profile(data, source)
-    est = P.parse_profile(stripped(data), source)
+    doc = stripped(data)
+    if not length:
+        doc["bullet"].pop("length", None)
+    est = P.parse_profile(doc, source)
     a, b = _numbers(given), _numbers(est)
+    if not length:
+        a["length"], b["length"] = given.bullet.length, est.bullet.length
     return Comparison(given.name, est.bullet.construction or "", {k: (a[k], b[k]) for k in a})
 
 
 def spread(comparisons: list[Comparison], key: str) -> float:
-    """Root-mean-square relative difference of ``key`` over the comparisons."""
+    """Root-mean-square relative difference of ``key`` over the comparisons (docs/estimation.md)."""
     errs = [c.error(key) for c in comparisons]
     return math.sqrt(sum(e * e for e in errs) / len(errs))
 
@@ -78,38 +88,26 @@ def _ceil_half_percent(x: float) -> float:
     return math.ceil(x * 200.0 - 1e-9) / 200.0
 
 
-def stated_uncertainty(comparisons: list[Comparison]) -> dict[str, float]:
-    """What ``UNCERTAINTY`` must be for these comparisons: the largest relative difference of each key,
-    rounded up to 0.5 % (tests/test_estimation.py holds the two equal)."""
-    return {k: _ceil_half_percent(max(abs(c.error(k)) for c in comparisons)) for k in UNCERTAINTY}
-
-
-def _length_sensitivity(length_cal: float) -> float:
-    """d ln Sg / d ln L of Miller's rule, Sg ∝ 1/(l (1 + l^2)) (docs/physics.md §3)."""
-    return (1.0 + 3.0 * length_cal**2) / (1.0 + length_cal**2)
+def stated_uncertainty(comparisons: list[Comparison], keys) -> dict[str, float]:
+    """What ``UNCERTAINTY`` (or ``UNCERTAINTY_NO_LENGTH``) is for these comparisons: the largest relative
+    difference of each key, rounded up to 0.5 %."""
+    return {k: _ceil_half_percent(max(abs(c.error(k)) for c in comparisons)) for k in keys}
 
 
 def uncertainty(profile: Profile) -> dict | None:
-    """The 1-SD uncertainty the estimate puts on Sg (absolute, at the muzzle), spin drift and jump (relative),
-    or None when nothing the coning corrections use is estimated. An estimated length adds its effect through
-    Miller's rule on Sg and through Sg on Litz's drift ``(Sg + 1.2)`` and jump ``0.01 Sg`` terms."""
+    """The standard uncertainty the estimate puts on Sg (absolute, at the muzzle), spin drift and jump
+    (relative), or None when nothing the coning corrections use is estimated: the validation tables' record
+    (``UNCERTAINTY``, or ``UNCERTAINTY_NO_LENGTH`` when the length is estimated too; docs/estimation.md)."""
     b = profile.bullet
     if not (b.estimated("inertia") or b.estimated("length")):
         return None
+    table = UNCERTAINTY_NO_LENGTH if b.estimated("length") else UNCERTAINTY
     sg = solution.miller_sg(profile)
-    rel_sg = UNCERTAINTY["sg"]
-    drift_rel, jump_rel = UNCERTAINTY["spin_drift"], UNCERTAINTY["jump"]
-    if b.estimated("length"):
-        from_length = _length_sensitivity(b.length_cal) * b.length_sd / b.length
-        rel_sg = math.hypot(rel_sg, from_length)
-        drift_rel = math.hypot(drift_rel, from_length * sg / (sg + 1.2))
-        litz_k = 0.01 * sg / (0.01 * sg - 0.0024 * b.length_cal + 0.032)
-        jump_rel = math.hypot(jump_rel, from_length * litz_k)
     return {
         "sg": sg,
-        "sg_sd": rel_sg * sg,
-        "spin_drift_sd": drift_rel,
-        "jump_sd": jump_rel,
+        "sg_sd": table["sg"] * sg,
+        "spin_drift_sd": table["spin_drift"],
+        "jump_sd": table["jump"],
         "length": b.length,
         "length_sd": b.length_sd if b.estimated("length") else None,
     }

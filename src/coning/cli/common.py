@@ -422,9 +422,9 @@ def emit(tabs, fmt, doc, columns: Optional[str] = None):
         for line in views.estimate_notes(prof, out):
             if line not in tabs[-1].footer:
                 tabs[-1].footer.append(line)
-        est = views.estimate_doc(prof, out)
-        if est is not None and fmt == "json" and doc is not None:
-            doc = {**doc, "estimates": est}
+        est = views.estimate_doc(prof, out) if fmt == "json" else None
+        if est is not None:
+            doc = {**(doc if doc is not None else {"rows": render.json_rows(tabs[0])}), "estimates": est}
     if fmt == "json":
         doc = document(doc if doc is not None else {"rows": render.json_rows(tabs[0])})
     text = render.emit(tabs, fmt, doc, columns=columns, quiet=quiet())

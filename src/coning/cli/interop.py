@@ -131,7 +131,7 @@ def register(app, profile_app) -> None:
             note(f"no bullet matches {query!r}; try fewer words, a caliber such as .308 or a maker")
 
 
-def bullet_keys(text: str) -> tuple[dict, list[str]]:
+def bullet_keys(text: str, length_given: bool = False) -> tuple[dict, list[str]]:
     """``profile new --bullet``: the one library row ``text`` finds, as [bullet] keys, and notes for the user."""
     from .. import bullets
 
@@ -150,4 +150,6 @@ def bullet_keys(text: str) -> tuple[dict, list[str]]:
             sys.stderr.write(f"  ... and {len(rows) - CANDIDATES_SHOWN} more (coning bullets search {text})\n")
         raise typer.Exit(2)
     keys, notes = bullets.profile_dict(rows[0])
-    return keys, [n for n in notes if not n.startswith("bullet.length")]  # profile new asks for the length
+    if length_given:
+        notes = [n for n in notes if not n.startswith("bullet.length")]  # measured: nothing estimated
+    return keys, notes

@@ -149,7 +149,8 @@ def register(app, profile_app) -> None:
         if bullet is not None:
             from .interop import bullet_keys
 
-            keys, bullet_notes = bullet_keys(bullet)
+            given = any(s.partition("=")[0].strip() == "bullet.length" for s in set_ or [])
+            keys, bullet_notes = bullet_keys(bullet, length_given=given)
         try:
             result = profile_write.new_profile(name, from_, set_ or [], unset or [], bullet=keys, keep_aero=keep_aero)
         except ProfileError as exc:  # profile new lists every problem, as profile validate does

@@ -303,6 +303,9 @@ def layout(
     trued = summary(p, out)
     if trued:
         notes.append(trued[0].upper() + trued[1:] + ".")
+    from .views import estimate_notes
+
+    notes += [f"{line[0].upper()}{line[1:]}." for line in estimate_notes(p, out)]  # docs/estimation.md
     notes.append(
         f"coning {__version__}: the numbers of `coning table` for the same inputs "
         f"(--wind 0, and --wind W --wind-from 9oclock / 3oclock)."

@@ -22,6 +22,9 @@ _DEFAULT_SOURCE = {
     "rifle.scope_unit": "default: from rifle.click's unit (MOA unless mil)",
     "rifle.click": "not set: cards show no clicks",
     "rifle.name": "default",
+    "rifle.twist_direction": "default: the conventional right-hand twist",
+    "rifle.sight_height": "default: the conventional 1.5 in (a scope in low rings)",
+    "rifle.zero_range": "default: the conventional 100 yd zero",
     "bullet.name": "default",
     "bullet.max_spin": "not set",
     "bullet.geometry.average_density": "default: lead core",
@@ -51,6 +54,13 @@ def show(prof, view, flags: dict[str, str]):
             return flags[key]
         if _has(raw, key):
             return "profile"
+        part = key.split(".")[1] if key.startswith("bullet.") else ""
+        if b.estimated(part) and part in ("length", "geometry", "inertia"):  # docs/estimation.md
+            return f"estimated from construction ({b.construction})" + (
+                f" ± {U.to(b.length_sd, view.unit('small'), 'length'):.3f} {view.unit('small')}"
+                if part == "length"
+                else ""
+            )
         return _DEFAULT_SOURCE.get(key, "default")
 
     def num(v: float, digits: int = 6) -> float:
@@ -71,6 +81,9 @@ def show(prof, view, flags: dict[str, str]):
     qty("bullet.diameter", b.diameter, view.unit("small"), "length")
     qty("bullet.length", b.length, view.unit("small"), "length")
     add("bullet.length (calibers)", num(b.length_cal, 4), "cal", "derived")
+    if b.construction is not None:
+        why = b.estimated("construction")
+        add("bullet.construction", b.construction, "", "profile" if why == "given" else f"default: {why}")
     add("bullet.drag_model", b.drag_model.lower() if b.drag_model == "CUSTOM" else b.drag_model)
     if b.bc is not None:
         add("bullet.bc", num(b.bc / BC_UNIT), "lb/in²")

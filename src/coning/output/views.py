@@ -406,7 +406,8 @@ def estimate_notes(profile, out: Out) -> list[str]:
     if what:
         names = {"length": "length", "geometry": "shape (CLα, CDα²)", "inertia": "Ix, Iy"}
         unc = estimation.uncertainty(profile)
-        text = f"estimated from construction {b.construction} ({b.estimated('construction')}): " + ", ".join(
+        why = b.estimated("construction")
+        text = f"estimated from construction ({b.construction}, {why}): " + ", ".join(
             names[k]
             + (
                 f" {out('small', b.length):.3f} ± {out('small', b.length_sd):.3f} {out.unit('small')}"
@@ -417,9 +418,9 @@ def estimate_notes(profile, out: Out) -> list[str]:
         )
         if unc is not None:
             text += (
-                f"; Sg {unc['sg']:.2f} ± {unc['sg_sd']:.2f}, spin drift ± {100 * unc['spin_drift_sd']:.0f} %, "
-                f"jump ± {100 * unc['jump_sd']:.0f} % (the estimate's spread on the bundled bullets, "
-                "docs/estimation.md)"
+                f"; Sg {unc['sg']:.2f} ± {unc['sg_sd']:.2f}, spin drift ± {100 * unc['spin_drift_sd']:.3g} %, "
+                f"jump ± {100 * unc['jump_sd']:.3g} % (the estimate's spread on the bundled bullets, "
+                "1 SD, docs/estimation.md)"
             )
         lines.append(text)
     taken = [k for k in RIFLE_DEFAULT_KEYS if k in profile.defaults]
@@ -455,8 +456,10 @@ def estimate_doc(profile, out: Out) -> dict | None:
             "sg_sd": round(unc["sg_sd"], 4),
             "spin_drift_relative_sd": round(unc["spin_drift_sd"], 4),
             "jump_relative_sd": round(unc["jump_sd"], 4),
-            "length": round(out("small", unc["length"]), 4),
-            "length_sd": None if unc["length_sd"] is None else round(out("small", unc["length_sd"]), 4),
+            f"length_{out.unit('small')}": round(out("small", unc["length"]), 4),
+            f"length_sd_{out.unit('small')}": None
+            if unc["length_sd"] is None
+            else round(out("small", unc["length_sd"]), 4),
         }
     return doc
 

@@ -1,0 +1,192 @@
+"""The bullet estimated from weight, diameter, length and construction (issue 20, docs/estimation.md)."""
+
+from __future__ import annotations
+
+import json
+import re
+import tomllib
+from pathlib import Path
+
+import pytest
+
+from coning import construction as C
+from coning import estimation as E
+from coning import profile as P
+from test_a7p import HAND_FIELDS, wrap
+
+ROOT = Path(__file__).resolve().parents[1]
+BUNDLED = sorted((ROOT / "profiles").glob("*.toml"))
+DOC = (ROOT / "docs" / "estimation.md").read_text(encoding="utf-8")
+
+# The issue's targets for the stripped bundled profiles (issue 20, "How it is checked").
+TARGETS = {"sg": 0.07, "ix": 0.10, "iy": 0.10, "spin_drift": 0.15, "jump": 0.10}
+
+
+@pytest.fixture(scope="module")
+def comparisons() -> list[E.Comparison]:
+    return [E.compare(tomllib.loads(f.read_text(encoding="utf-8")), str(f)) for f in BUNDLED]
+
+
+def test_every_bundled_profile_stripped_is_within_the_targets(comparisons):
+    assert len(comparisons) == 5
+    for c in comparisons:
+        for key, target in TARGETS.items():
+            assert abs(c.error(key)) <= target, (c.name, key, c.values[key])
+
+
+@pytest.fixture(scope="module")
+def without_length() -> list[E.Comparison]:
+    return [E.compare(tomllib.loads(f.read_text(encoding="utf-8")), str(f), length=False) for f in BUNDLED]
+
+
+def test_the_stated_uncertainty_is_the_methods_own_record(comparisons, without_length):
+    """UNCERTAINTY (and UNCERTAINTY_NO_LENGTH, and the length's LENGTH_SD) cover every difference of their
+    validation table and are not more than 1 % above the largest (the rounding up to 0.5 %, with room for a
+    small change of the physics)."""
+    for table, cs in ((E.UNCERTAINTY, comparisons), (E.UNCERTAINTY_NO_LENGTH, without_length)):
+        for key, stated in table.items():
+            worst = max(abs(c.error(key)) for c in cs)
+            assert worst <= stated <= worst + 0.01, (key, worst, stated)
+    worst = max(abs(c.error("length")) for c in without_length)
+    assert worst <= C.LENGTH_SD <= worst + 0.01
+
+
+def _doc_rows(cells: int) -> dict[str, list[float]]:
+    """The rows of the documented validation table whose rows have ``cells`` numeric cells after the name."""
+    rows = {}
+    for m in re.finditer(r"^\| `([\w.-]+)` \|(.*)\|\s*$", DOC, re.M):
+        parts = [x.strip() for x in m.group(2).split("|")]
+        if len(parts) == cells + 1 and m.group(1) in {f.stem for f in BUNDLED}:
+            rows[m.group(1)] = [float(x.rstrip("%").strip()) for x in parts[1:]]
+    return rows
+
+
+def test_the_documented_tables_are_the_computed_ones(comparisons, without_length):
+    keys = ("ix", "iy", "sg", "cm_alpha_2.0", "cm_alpha_1.2", "spin_drift", "jump")
+    for cells, cs, ks in ((7, comparisons, keys), (4, without_length, ("length", "sg", "spin_drift", "jump"))):
+        rows = _doc_rows(cells)
+        assert set(rows) == {f.stem for f in BUNDLED}
+        for f, c in zip(BUNDLED, cs):
+            for key, pct in zip(ks, rows[f.stem]):
+                assert pct == pytest.approx(100 * c.error(key), abs=0.15), (f.stem, key)
+
+
+def test_every_construction_is_documented_and_scales_to_its_weight():
+    for name, t in C.CONSTRUCTIONS.items():
+        assert f"`{name}`" in DOC, name
+        mass, diameter = 150 * 0.06479891e-3, 0.308 * 0.0254
+        length, sd = C.estimate_length(mass, diameter, t)
+        assert 2.5 < length / diameter < 6.5 and 0.0 < sd < 0.05 * length, name
+        g = C.geometry_for(mass, diameter, length, t)
+        vol = C.volume_cal3(g, length / diameter, C.tip_of(t)) * diameter**3
+        assert vol * t.density == pytest.approx(mass, rel=1e-3), name
+
+
+@pytest.mark.parametrize(("length", "reason"), [("0.5 in", "25.5 g/cm3"), ("3 in", "4.0 g/cm3")])
+def test_an_impossible_bullet_is_refused_with_the_reason(length, reason):
+    data = {
+        "bullet": {"weight": "175 gr", "diameter": "0.308 in", "length": length, "drag_model": "G7", "bc": 0.243},
+        "rifle": {"muzzle_velocity": "2600 ft/s", "twist": "10 in"},
+    }
+    with pytest.raises(P.ProfileError, match=rf"bullet\.length: .*{re.escape(reason)}"):
+        P.parse_profile(data, "x.toml")
+
+
+def test_measured_data_wins_key_by_key():
+    data = tomllib.loads((ROOT / "profiles" / "paper-308-168.toml").read_text(encoding="utf-8"))
+    full = P.parse_profile(data, "paper").bullet
+    assert full.inertia is not None and full.aero is not None and full.geometry is not None
+    del data["bullet"]["geometry"]
+    b = P.parse_profile(data, "paper").bullet
+    assert b.estimated("geometry") and not b.estimated("inertia") and not b.estimated("length")
+    assert b.inertia == full.inertia and b.aero == full.aero and b.length == full.length
+    assert E.uncertainty(P.parse_profile(data, "paper")) is None  # nothing Sg, drift or jump use is estimated
+
+
+@pytest.mark.parametrize(
+    ("model", "name", "expected"),
+    [
+        ("G7", "", "match-boattail"),
+        ("G1", "", "tangent-boattail"),
+        ("G1", "Hornady 140 gr ELD Match", "vld"),
+        ("G1", "Barnes 168 gr TTSX", "monolithic-boattail"),
+        ("G7", "Berger 215 gr Hybrid Target", "hybrid"),
+        ("G7", "Berger 168 gr Target", "vld"),
+        ("G1", "Sierra 168 gr MatchKing", "match-boattail"),
+    ],
+)
+def test_the_default_construction(model, name, expected):
+    got, why = C.default_construction(model, name)
+    assert got == expected and why
+
+
+def test_a_bad_construction_is_refused():
+    data = {
+        "bullet": {"weight": "175 gr", "diameter": "0.308 in", "construction": "cast", "drag_model": "G7", "bc": 0.2},
+        "rifle": {"muzzle_velocity": "2600 ft/s", "twist": "10 in"},
+    }
+    with pytest.raises(P.ProfileError, match=r"bullet\.construction: expected one of match-boattail"):
+        P.parse_profile(data, "x.toml")
+
+
+# The eight commands of issue 20 on a profile with only weight, diameter, BC and an estimated length.
+COMMANDS = [
+    ("stability",),
+    ("twist",),
+    ("jump", "--wind", "10"),
+    ("drift",),
+    ("drift", "--method", "litz"),
+    ("simulate", "--to-range", "300yd"),
+    ("table",),
+    ("card",),
+    ("montecarlo", "--range", "600yd", "--shots", "20"),
+]
+
+
+def _all_commands(coning, name):
+    for argv in COMMANDS:
+        p = coning(*argv[:1], name, *argv[1:])
+        assert p.returncode == 0, (argv, p.stderr)
+        text = p.stdout + p.stderr
+        assert "estimated from construction" in text.lower().replace("\n  ", " "), argv
+        assert "nan" not in p.stdout.lower().split(), argv
+    doc = json.loads(coning("stability", name, "--format", "json").stdout)
+    assert doc["estimates"]["sources"]["bullet.inertia"].startswith("estimated from construction")
+    return doc
+
+
+def test_every_command_on_a_library_bullet_without_a_length(coning):
+    p = coning(
+        "profile",
+        "new",
+        "my65",
+        "--bullet",
+        "26331",
+        "--set",
+        "rifle.muzzle_velocity=2710fps",
+        "--set",
+        "rifle.twist=8in",
+    )
+    assert p.returncode == 0, p.stderr
+    assert "1.240 in" not in p.stderr and "estimated from the weight and the construction" in p.stderr
+    doc = _all_commands(coning, "my65")
+    est = doc["estimates"]
+    assert est["construction"] == "vld" and "bullet.length" in est["sources"]
+    assert {"rifle.sight_height", "rifle.zero_range", "rifle.twist_direction"} <= set(est["sources"])
+    u = est["uncertainty"]
+    assert 0 < u["sg_sd"] < 0.15 * u["sg"] and u["length_sd_in"] > 0
+    shown = json.loads(coning("profile", "show", "my65", "--format", "json").stdout)["values"]
+    assert shown["bullet.length"]["source"].startswith("estimated from construction (vld) ± ")
+    assert shown["bullet.inertia.ix"]["source"] == "estimated from construction (vld)"
+    assert shown["rifle.sight_height"]["source"].startswith("default: the conventional")
+
+
+def test_every_command_on_an_a7p_import_without_a_length(coning, tmp_path):
+    path = tmp_path / "nolength.a7p"
+    path.write_bytes(wrap(b"".join(f for f in HAND_FIELDS if not f.startswith(b"\xb0\x01"))))  # no field 22
+    p = coning("profile", "import", path, "imported")
+    assert p.returncode == 0, p.stderr
+    assert "estimated from the weight and construction" in p.stderr
+    doc = _all_commands(coning, "imported")
+    assert doc["estimates"]["construction"] == "match-boattail"  # the file's bullet name: "SMK 175"
+    assert "bullet.length" in doc["estimates"]["sources"]
