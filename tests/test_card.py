@@ -315,8 +315,11 @@ def test_profile_without_click_or_aero(coning, tmp_path):
     assert p.returncode == 0, p.stderr
     header = next(line for line in p.stdout.splitlines() if "elev MOA" in line)
     assert "clicks" not in header and "click value not set" in p.stdout
-    # no aerodynamic data: the corrections fall back to Litz's rules, and the card says so
-    assert "litz method" in p.stdout and "Litz" in p.stdout and "[bullet.geometry]" in " ".join(p.stdout.split())
+    # no aerodynamic data: the bullet is estimated from its construction (docs/estimation.md), and the card
+    # says so with the uncertainty
+    text = " ".join(p.stdout.split())
+    assert "mccoy method" in text and "Estimated from construction (tangent-boattail, default for a G1 BC)" in text
+    assert "spin drift ± 5 %" in text
     rows = _text_rows(p.stdout)
     assert all(len(r) == 3 + 12 for r in rows)  # range, elev, no wind, then hold and jump per wind and side
     assert float(rows[3][1]) == 0.0  # the 200 yd zero

@@ -278,13 +278,17 @@ def test_good_minimal_profile(coning, tmp_path):
     f = write(tmp_path, GOOD)
     p = coning("table", f, "--format", "json")
     assert p.returncode == 0, p.stderr
-    # Without geometry or measured aero data the corrections fall back to Litz's rules, which need only
-    # Miller's Sg, and say why.
+    # Without geometry or measured aero data the bullet is estimated from its construction (docs/estimation.md),
+    # the default corrections apply and say so; Litz's rules need only Miller's Sg.
     doc = json.loads(p.stdout)
-    assert doc["corrections"]["spin_drift"]["applied"] and doc["corrections"]["spin_drift"]["method"] == "litz"
+    assert doc["corrections"]["spin_drift"]["applied"] and doc["corrections"]["spin_drift"]["method"] == "scf"
     assert doc["sg"] == pytest.approx(1.695, abs=0.001)
-    assert any("[bullet.geometry]" in n for n in doc["notes"])
-    windy = json.loads(coning("table", f, "--wind", "10", "--wind-from", "9oclock", "--format", "json").stdout)
+    assert doc["estimates"]["construction"] == "match-boattail"  # the default for a G7 BC
+    assert doc["estimates"]["construction_source"] == "default for a G7 BC"
+    assert doc["estimates"]["sources"]["bullet.inertia"].startswith("estimated from construction")
+    windy = json.loads(
+        coning("table", f, "--wind", "10", "--wind-from", "9oclock", "--jump-method", "litz", "--format", "json").stdout
+    )
     assert windy["corrections"]["jump"]["method"] == "litz"
     assert windy["corrections"]["jump"]["angle_moa"] == pytest.approx(
         -(0.01 * 1.695 - 0.0024 * 3.98 + 0.032) * 10, abs=0.002
@@ -386,11 +390,13 @@ def test_validate_lists_every_problem(coning, tmp_path):
     assert ok.returncode == 0
 
 
-def test_missing_aero_input_names_the_keys(coning, tmp_path):
+def test_missing_aero_input_is_estimated_and_said(coning, tmp_path):
     f = write(tmp_path, GOOD)
-    _one_clear_line(coning("stability", f), "[bullet.inertia]", "[bullet.geometry]")
-    table = coning("table", f)
-    assert table.returncode == 0 and "[bullet.inertia]" in table.stdout  # the footer says what is missing
+    for cmd in ("stability", "table"):
+        p = coning(cmd, f)
+        text = " ".join(p.stdout.split())
+        assert p.returncode == 0 and "estimated from construction (match-boattail, default for a G7 BC)" in text
+        assert "Sg 1.69 ± 0.06" in text  # Miller's Sg with the 3.5 % of docs/estimation.md
 
 
 def test_left_hand_twist_flag(coning_json):

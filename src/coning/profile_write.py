@@ -227,9 +227,9 @@ def new_profile(
             what = ", ".join(f"[{k}]" if k in _MEASURED else k for k in dropped)
             warnings.append(
                 f"dropped {what}: they describe {old_name!r}, not the bullet you gave "
-                f"({', '.join(sorted(changed & set(_SIZE_KEYS)))}); give your bullet's "
-                "[bullet.geometry] (--set bullet.geometry.ogive_length=... etc.) for the coning-theory "
-                "corrections (until then tables use Litz's rules), or --keep-aero to keep them"
+                f"({', '.join(sorted(changed & set(_SIZE_KEYS)))}); until you give your bullet's measured "
+                "values they are estimated from its weight, length and construction (docs/estimation.md), "
+                "or --keep-aero keeps them"
             )
     data["name"] = name
     if "description" not in changed:
@@ -287,6 +287,15 @@ def new_profile(
             )
         if "bullet.name" not in changed and has(data, "bullet.name"):
             warnings.append(f"bullet.name is still {prof.bullet.name!r}; --set 'bullet.name=...' to match")
+    taken = [k for k in ("twist_direction", "sight_height", "zero_range") if f"rifle.{k}" in prof.defaults]
+    if taken:
+        from . import profile as P
+
+        warnings.append(
+            "not given, the conventional values are used: "
+            + ", ".join(f"rifle.{k} = {P.RIFLE_DEFAULTS[k][0]!r}" for k in taken)
+            + " (--set them to replace)"
+        )
     if not prof.rifle.click:
         warnings.append("rifle.click is not set, so cards show no clicks: --set 'rifle.click=0.25 MOA' (or '0.1 mil')")
     return _Written(out_text, written, warnings)
