@@ -48,14 +48,16 @@ def test_no_uncertainty_lands_on_the_aim_point(prof):
     assert res.sources == ()
 
 
-def test_no_uncertainty_lands_on_the_aim_point_with_the_litz_fallback():
-    """A profile with no aerodynamic data: the table holds Litz's corrections, so must every shot."""
+def test_no_uncertainty_lands_on_the_aim_point_with_the_litz_rules():
+    """A profile with no aerodynamic data (estimated from its construction) and Litz's corrections: the
+    table holds them, so must every shot."""
     source, text = P.read_text(None)
     data = P.decode(source, text)
     for key in ("geometry", "inertia", "aero"):
         del data["bullet"][key]
+    data["corrections"] = {"jump_method": "litz", "drift_method": "litz"}
     bare = P.parse_profile(data, source)
-    assert bare.bullet.geometry is None and bare.bullet.inertia is None and bare.bullet.aero is None
+    assert bare.bullet.estimated("geometry") and bare.bullet.estimated("inertia") and bare.bullet.aero is None
     pr = problem(bare, target=M.Target(0.01 * INCH, 0.01 * INCH, True))
     assert [c.method for c in pr.corrections] == ["litz", "litz"]
     t = M.simulate(pr, 200, seed=1).total

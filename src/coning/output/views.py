@@ -218,10 +218,11 @@ def _correction_doc(c, out: Out) -> dict:
     return doc
 
 
-def _correction_text(c, out: Out, axis: str) -> str:
+def _correction_text(c, out: Out, axis: str, rel_sd: float | None = None) -> str:
     if not c.applied:
         return f"{c.name}: not applied ({c.detail})"
-    text = f"{c.name}: {c.detail}; {out('drop', c.at_last_range):+.2f} {out.unit('drop')} {axis} at the last range"
+    sd = f" ± {abs(out('drop', c.at_last_range)) * rel_sd:.2f} (estimated bullet)" if rel_sd and c.at_last_range else ""
+    text = f"{c.name}: {c.detail}; {out('drop', c.at_last_range):+.2f}{sd} {out.unit('drop')} {axis} at the last range"
     if c.angle is not None:
         est = out("range", ESTABLISHMENT_DISTANCE)
         text += f", applied from {est:.0f} {out.unit('range')} on"
@@ -316,7 +317,13 @@ def range_table(rt, out: Out) -> tuple[Tabular, dict]:
         f"{out('small', rf.twist):.2f} {out.unit('small')} {'RH' if rf.twist_sign > 0 else 'LH'}",
         conditions_text(p, out),
     ]
-    foot = [_correction_text(rt.jump, out, "vertical"), _correction_text(rt.spin_drift, out, "horizontal")]
+    from ..estimation import uncertainty
+
+    unc = uncertainty(p) or {}  # the estimated bullet's (docs/estimation.md)
+    foot = [
+        _correction_text(rt.jump, out, "vertical", unc.get("jump_sd")),
+        _correction_text(rt.spin_drift, out, "horizontal", unc.get("spin_drift_sd")),
+    ]
     for e in rt.events:
         foot.append(
             f"{e.kind} (Mach {1.2 if e.kind == 'transonic' else 1.0:.1f}) at "
