@@ -66,17 +66,6 @@ TYPICAL_CL_ALPHA = (
     (0.0, 0.5, 0.8, 0.85, 0.9, 0.95, 1.0, 1.05, 1.1, 1.2, 1.4, 1.6, 1.8, 2.0, 2.2, 2.5),
     (1.75, 1.63, 1.45, 1.40, 1.35, 1.30, 1.35, 1.55, 1.70, 1.90, 2.15, 2.32, 2.45, 2.58, 2.68, 2.85),
 )
-# For a bullet estimated from its construction (docs/estimation.md) the pitch damping and the Magnus moment
-# take McCoy's measured curves for the .308 168 gr SMK (MEB Table 9.2), as Clp does for every bullet: the
-# damping moments of jacketed boat-tails are alike to within their measurement spread, and a shooter has no
-# better number. They feed only the dynamic stability Sd and the 6-DoF.
-TYPICAL_CMQ_CMAD = (
-    (0.0, 0.95, 1.05, 1.1, 1.2, 1.4, 1.6, 2.5),
-    (1.2, 1.2, 1.2, 0.5, -3.6, -7.3, -8.2, -8.2),
-)
-TYPICAL_CMPA = ((0.0, 0.9, 1.1, 1.4, 1.7, 2.5), (-2.6, -2.6, -1.35, -0.51, -0.33, -0.33))
-SRC_TYPICAL_DAMPING = "estimate: McCoy's .308 168 gr SMK curve (MEB Table 9.2), typical of jacketed rifle bullets"
-
 LIFT_ESTIMATE_FLOOR = 1.2  # Mach: the geometry CLα is Boatright & Ruiz's supersonic fit down to here
 
 
@@ -319,11 +308,6 @@ class AeroModel:
             extra[col] = line(mach) if line is not None else None
         if extra["clp"] is None:
             extra["clp"] = _column_at(TYPICAL_CLP[0], TYPICAL_CLP[1], mach)
-        if bullet.estimated("geometry"):
-            if extra["cmq_cmad"] is None:
-                extra["cmq_cmad"] = _column_at(*TYPICAL_CMQ_CMAD, mach)
-            if extra["cmpa"] is None:
-                extra["cmpa"] = _column_at(*TYPICAL_CMPA, mach)
         line = lines.get("cnpa")
         cnpa = line(mach) if line is not None else 0.0
         return Coefficients(
@@ -374,9 +358,6 @@ def _sources(model: AeroModel) -> tuple[dict, dict]:
         src[col] = SRC_MEASURED if col in lines else f"not given (needs [bullet.aero] {col})"
     if "clp" not in lines:
         src["clp"] = SRC_TYPICAL_CLP
-    for col in ("cmq_cmad", "cmpa"):
-        if col not in lines and bullet.estimated("geometry"):
-            src[col] = SRC_TYPICAL_DAMPING
     src["cnpa"] = SRC_MEASURED if "cnpa" in lines else "not given: taken as 0"
     known = _SOURCES[id(model)] = (lines, src)
     weakref.finalize(model, _SOURCES.pop, id(model), None)

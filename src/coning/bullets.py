@@ -245,6 +245,8 @@ def profile_dict(row: BulletRow) -> tuple[dict, list[str]]:
     construction, why = default_construction(
         "G7" if row.bc_g7 is not None else "G1", f"{row.company} {row.product_name} {row.description}"
     )
+    if why.startswith("from the bullet's name"):
+        why = f"from the bullet's name, {row.description}"
     keys["construction"] = construction
     notes = [
         f"bullet.length: the makers do not publish it; estimated from the weight and the construction "

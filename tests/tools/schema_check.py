@@ -124,7 +124,6 @@ def samples(scratch: Path) -> list[list[str]]:
             ["profile", "show", str(minimal), *u],
             *[[c, str(minimal), *u] for c in ("stability", "twist", "drift")],  # estimated (docs/estimation.md)
             ["jump", str(minimal), "--wind", "10", *u],
-            ["simulate", str(minimal), "--duration", "0.05", "--wind", "10", "--wind-from", "9oclock", *u],
             ["montecarlo", str(minimal), "--range", "300yd", "--shots", "50", "--seed", "3", *u],
             ["table", "--no-jump", "--no-spin-drift", "--wind", "0", *u],
             ["table", "--sg", "1.4", "--jump-method", "litz", "--drift-method", "coning", *u],

@@ -403,14 +403,6 @@ def drag_notes(profile, low: float | None = None) -> list[str]:
 RIFLE_DEFAULT_KEYS = ("rifle.twist_direction", "rifle.sight_height", "rifle.zero_range")
 
 
-def _borrowed_damping(src: dict) -> str:
-    """The Sd source's caveat when the damping moments are the typical curves of an estimated bullet."""
-    from ..aero import SRC_TYPICAL_DAMPING
-
-    borrowed = SRC_TYPICAL_DAMPING in (src.get("cmq_cmad"), src.get("cmpa"))
-    return "; damping moments " + SRC_TYPICAL_DAMPING + " (docs/estimation.md)" if borrowed else ""
-
-
 def estimate_notes(profile, out: Out) -> list[str]:
     """The footer lines of a result on a bullet estimated from its construction (docs/estimation.md): what is
     estimated and the uncertainty it puts on Sg, spin drift and jump; and the rifle keys taken by default."""
@@ -546,15 +538,14 @@ def stability(st, row, profile, out: Out) -> tuple[Tabular, dict]:
     dyn = st.dynamic
     if dyn is not None:
         items += [
-            ("Sd (dynamic stability)", dyn.sd, "", "MEB ch. 10" + _borrowed_damping(src)),
+            ("Sd (dynamic stability)", dyn.sd, "", "MEB ch. 10"),
             ("λ1 (fast damping)", dyn.lambda_fast, "1/s", "negative = damped"),
             ("λ2 (slow damping)", dyn.lambda_slow, "1/s", "negative = damped"),
         ]
     else:
         items.append(("Sd (dynamic stability)", "-", "", "needs [bullet.aero] cmq_cmad and cmpa"))
     foot = [
-        f"verdict: {st.verdict}"
-        + (" (Sd from the borrowed damping moments)" if dyn and _borrowed_damping(src) else ""),
+        f"verdict: {st.verdict}",
         "D uses the linear-theory ω2; the paper's '1.25 in' and its Eq 96 do not reproduce from its own "
         "inputs (docs/physics.md §3).",
     ]
