@@ -177,7 +177,34 @@ def default_construction(drag_model: str, product: str = "") -> tuple[str, str]:
             return name, f"from the bullet's name ({product.strip()})"
     if drag_model.upper() == "G7":
         return "match-boattail", "default for a G7 BC"
+    if drag_model.upper() == "CUSTOM":  # a measured drag table: radar data are taken of long-range bullets
+        return "match-boattail", "default for a measured drag table"
     return "tangent-boattail", f"default for a {drag_model.upper()} BC"
+
+
+def _root(f, lo: float, hi: float, tol: float = 1e-9) -> float:
+    """The root of the monotonic ``f`` between ``lo`` and ``hi`` (of opposite signs): the Illinois variant of
+    regula falsi, with bisection as the fallback (a few evaluations instead of bisection's fifty)."""
+    f_lo, f_hi = f(lo), f(hi)
+    side = 0
+    for _ in range(60):
+        x = (lo * f_hi - hi * f_lo) / (f_hi - f_lo) if f_hi != f_lo else 0.5 * (lo + hi)
+        if not lo < x < hi:
+            x = 0.5 * (lo + hi)
+        fx = f(x)
+        if abs(fx) < 1e-12 or hi - lo < tol:
+            return x
+        if (fx > 0) == (f_hi > 0):
+            hi, f_hi = x, fx
+            if side == 1:
+                f_lo *= 0.5
+            side = 1
+        else:
+            lo, f_lo = x, fx
+            if side == -1:
+                f_hi *= 0.5
+            side = -1
+    return x
 
 
 def _nose_circle(ln: float, rtr: float, rm: float) -> tuple[float, float, float]:
@@ -206,8 +233,10 @@ def radius_profile(g: Geometry, length_cal: float, n: int = N_SLICES) -> tuple[n
 
 def _slices(g: Geometry, length_cal: float, tip: tuple[float, float]):
     x, r = radius_profile(g, length_cal)
-    weight = np.where(x < tip[0] * g.ogive_length, tip[1], 1.0)
-    return x, r, math.pi * r * r * weight
+    dx = length_cal / x.size
+    # the share of each slice behind the tip's end, so that the mass is continuous in the ogive length
+    solid = np.clip((x + 0.5 * dx - tip[0] * g.ogive_length) / dx, 0.0, 1.0)
+    return x, r, math.pi * r * r * (tip[1] + (1.0 - tip[1]) * solid)
 
 
 def volume_cal3(g: Geometry, length_cal: float, tip: tuple[float, float] = (0.0, 1.0)) -> float:
@@ -260,13 +289,7 @@ def estimate_length(mass: float, diameter: float, t: Template) -> tuple[float, f
         lo, hi = t.ogive_length + t.boattail_length + MIN_BEARING, 12.0
         if volume_cal3(_template_geometry(t, t.ogive_length, lo), lo, tip) >= vol:  # a short bullet: nose shrinks
             return lo
-        for _ in range(60):
-            mid = 0.5 * (lo + hi)
-            if volume_cal3(_template_geometry(t, t.ogive_length, mid), mid, tip) < vol:
-                lo = mid
-            else:
-                hi = mid
-        return 0.5 * (lo + hi)
+        return _root(lambda x: volume_cal3(_template_geometry(t, t.ogive_length, x), x, tip) - vol, lo, hi)
 
     length = length_for(want) * diameter
     return length, LENGTH_SD * length
@@ -309,11 +332,4 @@ def geometry_for(mass: float, diameter: float, length: float, t: Template, what:
                 f"bullet's {t.density / 1000:.1f}: check bullet.length and bullet.weight"
             )
         return _template_geometry(t, hi_n, length_cal)
-    lo, hi = lo_n, hi_n  # the volume falls as the nose lengthens
-    for _ in range(50):
-        mid = 0.5 * (lo + hi)
-        if vol(mid) > want:
-            lo = mid
-        else:
-            hi = mid
-    return _template_geometry(t, 0.5 * (lo + hi), length_cal)
+    return _template_geometry(t, _root(lambda ln: vol(ln) - want, lo_n, hi_n), length_cal)
