@@ -190,3 +190,27 @@ def test_every_command_on_an_a7p_import_without_a_length(coning, tmp_path):
     doc = _all_commands(coning, "imported")
     assert doc["estimates"]["construction"] == "match-boattail"  # the file's bullet name: "SMK 175"
     assert "bullet.length" in doc["estimates"]["sources"]
+
+
+def test_the_keys_without_a_default_are_asked_for_at_once(coning, tmp_path):
+    f = tmp_path / "nomv.toml"
+    f.write_text('[bullet]\nweight = "175 gr"\ndiameter = "0.308 in"\ndrag_model = "G7"\nbc = 0.243\n[rifle]\n')
+    p = coning("table", f)
+    assert p.returncode == 2 and len(p.stderr.splitlines()) == 1
+    assert "rifle.twist: missing" in p.stderr and "rifle.muzzle_velocity: missing" in p.stderr
+    for key in ("bullet.length", "sight_height", "zero_range", "twist_direction"):
+        assert key not in p.stderr
+
+
+def test_the_mass_model_on_the_papers_drawn_bullet():
+    """The thin-disc mass model (hollow front 30 % of the ogive at 0.3 density) on Boatright & Ruiz's drawn
+    geometry of the 168 gr SMK, against McCoy's measured Ix 0.000247 and Iy 0.001838 lb in^2 (MEB): Ix
+    +1.4 %, Iy +6.6 % (a uniform solid puts Iy 19 % high: docs/estimation.md)."""
+    b = P.load("paper-308-168").bullet
+    t = C.CONSTRUCTIONS["match-boattail"]
+    inertia, xcg = C.mass_properties(b.geometry, b.mass, b.diameter, b.length_cal, C.tip_of(t))
+    assert inertia.ix / b.inertia.ix - 1 == pytest.approx(0.014, abs=0.005)
+    assert inertia.iy / b.inertia.iy - 1 == pytest.approx(0.066, abs=0.005)
+    assert 0.5 < xcg / b.length_cal < 0.7  # the centre of gravity behind the middle, as for every spitzer
+    solid, _ = C.mass_properties(b.geometry, b.mass, b.diameter, b.length_cal)
+    assert solid.iy / b.inertia.iy - 1 == pytest.approx(0.19, abs=0.01)

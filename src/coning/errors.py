@@ -33,11 +33,11 @@ class ProfileError(InputError):
 
     def __init__(self, problems: list[str]):
         self.problems = problems
-        super().__init__(
-            problems[0]
-            if len(problems) == 1
-            else f"{problems[0]} (and {len(problems) - 1} more; see `coning profile validate`)"
-        )
+        # every missing key in the one line, so that they are asked for at once (issue 20)
+        missing = [p for p in problems if "missing required key" in p]
+        head = "; ".join(missing) if len(missing) > 1 else problems[0]
+        rest = len(problems) - (len(missing) if len(missing) > 1 else 1)
+        super().__init__(head if not rest else f"{head} (and {rest} more; see `coning profile validate`)")
 
 
 class UnitError(InputError):
