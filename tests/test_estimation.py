@@ -214,3 +214,17 @@ def test_the_mass_model_on_the_papers_drawn_bullet():
     assert 0.5 < xcg / b.length_cal < 0.7  # the centre of gravity behind the middle, as for every spitzer
     solid, _ = C.mass_properties(b.geometry, b.mass, b.diameter, b.length_cal)
     assert solid.iy / b.inertia.iy - 1 == pytest.approx(0.19, abs=0.01)
+
+
+def test_an_unvalidated_construction_says_so(coning, tmp_path):
+    f = tmp_path / "rn.toml"
+    f.write_text(
+        '[bullet]\nweight = "150 gr"\ndiameter = "0.308 in"\nconstruction = "round-nose"\ndrag_model = "G1"\n'
+        'bc = 0.2\n[rifle]\nmuzzle_velocity = "2400 ft/s"\ntwist = "12 in"\n'
+    )
+    p = coning("stability", f)
+    assert p.returncode == 0, p.stderr
+    assert "no bundled bullet validates the round-nose template" in " ".join(p.stdout.split())
+    doc = json.loads(coning("stability", f, "--format", "json").stdout)
+    assert doc["estimates"]["uncertainty"]["construction_validated"] is False
+    assert set(C.VALIDATED) == {E.compare(tomllib.loads(b.read_text()), str(b)).construction for b in BUNDLED}

@@ -44,6 +44,15 @@ class Template:
     tip_fraction: float = 0.3  # of the ogive, from the meplat: the hollow (or polymer) tip
     tip_density: float = 0.3  # the tip's density relative to the solid part (jacket wall only, or polymer)
 
+    @property
+    def validated(self) -> bool:
+        """Whether bundled bullets of this construction validate it (docs/estimation.md, tables 2 and 3)."""
+        return self.name in VALIDATED
+
+
+# The constructions of the bundled bullets, whose validation tables give the stated uncertainty; the others'
+# proportions are the makers' drawings', not yet checked against a measured bullet (and said so).
+VALIDATED = ("match-boattail", "vld")
 
 _LEAD_CORE = (
     "lead core and gilding-metal jacket 2620 gr/in^3 (the five bundled bullets' drawn shapes and weights: "

@@ -12,6 +12,7 @@ import math
 
 from . import solution
 from .constants import YARD
+from .construction import VALIDATED
 from .model import Profile
 from .records import dataclass
 
@@ -110,4 +111,5 @@ def uncertainty(profile: Profile) -> dict | None:
         "jump_sd": table["jump"],
         "length": b.length,
         "length_sd": b.length_sd if b.estimated("length") else None,
+        "validated": b.construction in VALIDATED,  # else the stated spread is a least (docs/estimation.md)
     }

@@ -429,6 +429,8 @@ def estimate_notes(profile, out: Out) -> list[str]:
                 f"jump ± {100 * unc['jump_sd']:.3g} % (the estimate's spread on the bundled bullets, "
                 "1 SD, docs/estimation.md)"
             )
+            if not unc["validated"]:
+                text += f"; no bundled bullet validates the {b.construction} template: take the ± as a least"
         lines.append(text)
     taken = [k for k in RIFLE_DEFAULT_KEYS if k in profile.defaults]
     if taken:
@@ -463,6 +465,7 @@ def estimate_doc(profile, out: Out) -> dict | None:
             "sg_sd": round(unc["sg_sd"], 4),
             "spin_drift_relative_sd": round(unc["spin_drift_sd"], 4),
             "jump_relative_sd": round(unc["jump_sd"], 4),
+            "construction_validated": unc["validated"],
             f"length_{out.unit('small')}": round(out("small", unc["length"]), 4),
             f"length_sd_{out.unit('small')}": None
             if unc["length_sd"] is None
