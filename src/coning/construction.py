@@ -12,7 +12,7 @@ Given a length, the ogive is lengthened or shortened so that the shape's volume 
 density is the bullet's weight (a long light bullet has a long nose); without a length, the length that
 does so with the template's own nose is the estimate. The moments of inertia are those of the solid of
 revolution at that (uniform) density: ``Ix = ∫ rho pi r^4/2 dx``, ``Iy = ∫ rho pi r^2 (r^2/4 + (x - x_cg)^2) dx``
-(McCoy MEB ch. 2, the thin-disc sum his McGYRO program's mass model makes).
+(the thin-disc sums of a solid of revolution, the hollow tip at its lower density).
 
 Pure functions of SI floats (docs/estimation.md).
 """
