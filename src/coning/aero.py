@@ -244,7 +244,9 @@ def drag_cd0(bullet: Bullet, mach: float) -> float:
 def inertias(bullet: Bullet) -> tuple[float, float, dict[str, str]]:
     """(Ix, Iy, sources): measured, else Ix from kx^-2 = 9.00 and Iy from the geometry Iy/Ix."""
     if bullet.inertia is not None:
-        return bullet.inertia.ix, bullet.inertia.iy, {"ix": SRC_INERTIA, "iy": SRC_INERTIA}
+        why = bullet.estimated("inertia")
+        src = f"{why} (docs/estimation.md)" if why else SRC_INERTIA
+        return bullet.inertia.ix, bullet.inertia.iy, {"ix": src, "iy": src}
     if bullet.geometry is None:
         raise AeroInputError(
             "the moments of inertia are unknown: give [bullet.inertia] ix and iy, or [bullet.geometry] "
@@ -333,6 +335,8 @@ def _sources(model: AeroModel) -> tuple[dict, dict]:
     bullet, g = model.bullet, model.bullet.geometry
     lines = {k: v for k, v in _table_lines(bullet.aero).items() if v is not None} if bullet.aero is not None else {}
     src = dict(model.inertia_sources)
+    shape = bullet.estimated("geometry")
+    geometry_src = f"{SRC_GEOMETRY} on the shape {shape}" if shape else SRC_GEOMETRY
     src["cd0"] = (
         SRC_MEASURED
         if "cd0" in lines
@@ -341,12 +345,12 @@ def _sources(model: AeroModel) -> tuple[dict, dict]:
     if "cl_alpha" in lines:
         src["cl_alpha"] = SRC_MEASURED
     elif g is not None:
-        src["cl_alpha"] = SRC_GEOMETRY
+        src["cl_alpha"] = geometry_src
     src["cm_alpha"] = SRC_MEASURED if "cm_alpha" in lines else SRC_MILLER
     src["cd_alpha2"] = (
         SRC_MEASURED
         if "cd_alpha2" in lines
-        else SRC_GEOMETRY
+        else geometry_src
         if g is not None
         else "unknown (needs [bullet.aero] cd_alpha2 or [bullet.geometry])"
     )

@@ -27,15 +27,11 @@ _OF_THE_BULLET = (*_MEASURED, "bullet.max_spin")  # what belongs to one bullet a
 NEEDED = {
     "bullet.weight": "168 gr",
     "bullet.diameter": "0.308 in",
-    "bullet.length": "1.226 in",
     "bullet.drag_model": "G7",
     "bullet.bc": "0.218",
     "rifle.muzzle_velocity": "2700 ft/s",
     "rifle.twist": "1:10",
-    "rifle.twist_direction": "right",
-    "rifle.sight_height": "1.5 in",
-    "rifle.zero_range": "100 yd",
-}
+}  # bullet.length is estimated, rifle.twist_direction, sight_height and zero_range default (docs/estimation.md)
 
 
 def blank() -> dict:
@@ -235,9 +231,9 @@ def new_profile(
             what = ", ".join(f"[{k}]" if k in _MEASURED else k for k in dropped)
             warnings.append(
                 f"dropped {what}: they describe {old_name!r}, not the bullet you gave "
-                f"({', '.join(sorted(changed & set(_SIZE_KEYS)))}); give your bullet's "
-                "[bullet.geometry] (--set bullet.geometry.ogive_length=... etc.) for the coning-theory "
-                "corrections (until then tables use Litz's rules), or --keep-aero to keep them"
+                f"({', '.join(sorted(changed & set(_SIZE_KEYS)))}); until you give your bullet's measured "
+                "values they are estimated from its weight, length and construction (docs/estimation.md), "
+                "or --keep-aero keeps them"
             )
     if (
         from_ is not None
@@ -261,12 +257,6 @@ def new_profile(
     pending: list[str] = []
     unread: list[str] = []
     if bullet is not None:
-        if "length" not in data["bullet"]:
-            raise UsageProblem(
-                f"bullet.length: the bullet library has no lengths; measure "
-                f"{bullet.get('name', 'the bullet')} and give it with --set 'bullet.length=1.240 in' "
-                "(the stability factor Sg, and with it spin drift and the twist check, needs it)"
-            )
         data, pending, unread = for_this_parser(data)
     if from_ is None:
         given = data.get("bullet") if isinstance(data.get("bullet"), dict) else {}
@@ -313,6 +303,15 @@ def new_profile(
             )
         if "bullet.name" not in changed and has(data, "bullet.name"):
             warnings.append(f"bullet.name is still {prof.bullet.name!r}; --set 'bullet.name=...' to match")
+    taken = [k for k in ("twist_direction", "sight_height", "zero_range") if f"rifle.{k}" in prof.defaults]
+    if taken:
+        from . import profile as P
+
+        warnings.append(
+            "not given, the conventional values are used: "
+            + ", ".join(f"rifle.{k} = {P.RIFLE_DEFAULTS[k][0]!r}" for k in taken)
+            + " (--set them to replace)"
+        )
     if not prof.rifle.click:
         warnings.append("rifle.click is not set, so cards show no clicks: --set 'rifle.click=0.25 MOA' (or '0.1 mil')")
     return _Written(out_text, written, warnings)
@@ -428,8 +427,8 @@ def document_text(header: list[str], doc: dict, pending: list[str]) -> str:
 def import_a7p(raw: bytes, source: str) -> _Written:
     """A TOML profile from the bytes of an a7p file; ``warnings`` lists what could not be carried.
 
-    The profile is checked before it is returned; a file without a bullet length gives a profile that asks
-    for it (checked with a stand-in length, which is not written).
+    The profile is checked before it is returned; a file without a bullet length gives a profile whose length
+    is estimated from the weight and construction (docs/estimation.md).
     """
     import copy
     import datetime as dt
@@ -445,13 +444,8 @@ def import_a7p(raw: bytes, source: str) -> _Written:
     data.setdefault("description", f"{data['name']}: imported from {name}")
     doc, pending, more = for_this_parser(data)
     check = copy.deepcopy(doc)
-    missing_length = "length" not in check["bullet"]
-    if missing_length:
-        diameter = U.parse(check["bullet"]["diameter"], "length")
-        check["bullet"]["length"] = f"{4 * diameter} m"
-        pending.append('[bullet] length = "?"  (not in the a7p file: measure the bullet; Sg needs it)')
     try:
-        profile = P.parse_profile(check, name)
+        profile = P.parse_profile(check, name)  # without a length, the length is estimated (docs/estimation.md)
     except ProfileError as exc:  # the file decodes, but what it holds is no usable profile: say what
         problems = []
         for line in exc.problems:
@@ -465,4 +459,4 @@ def import_a7p(raw: bytes, source: str) -> _Written:
     header = [f"Imported from {name} by `coning profile import` (coning {__version__}, {dt.date.today().isoformat()})."]
     header += ["Not carried from the a7p file:"] + [f"  {n}" for n in notes] if notes else []
     text = document_text(header, doc, pending)
-    return _Written(text, None if missing_length else profile, [*notes, *more])
+    return _Written(text, profile, [*notes, *more])

@@ -268,10 +268,11 @@ def _correction_doc(c, out: Out) -> dict:
     return doc
 
 
-def _correction_text(c, out: Out, axis: str) -> str:
+def _correction_text(c, out: Out, axis: str, rel_sd: float | None = None) -> str:
     if not c.applied:
         return f"{c.name}: not applied ({c.detail})"
-    text = f"{c.name}: {c.detail}; {out('drop', c.at_last_range):+.2f} {out.unit('drop')} {axis} at the last range"
+    sd = f" ± {abs(out('drop', c.at_last_range)) * rel_sd:.2f} (estimated bullet)" if rel_sd and c.at_last_range else ""
+    text = f"{c.name}: {c.detail}; {out('drop', c.at_last_range):+.2f}{sd} {out.unit('drop')} {axis} at the last range"
     if c.angle is not None:
         est = out("range", ESTABLISHMENT_DISTANCE)
         text += f", applied from {est:.0f} {out.unit('range')} on"
@@ -387,7 +388,13 @@ def range_table(rt, out: Out) -> tuple[Tabular, dict]:
         f"{out('small', rf.twist):.2f} {out.unit('small')} {'RH' if rf.twist_sign > 0 else 'LH'}",
         conditions_text(p, out),
     ]
-    foot = [_correction_text(rt.jump, out, "vertical"), _correction_text(rt.spin_drift, out, "horizontal")]
+    from ..estimation import uncertainty
+
+    unc = uncertainty(p) or {}  # the estimated bullet's (docs/estimation.md)
+    foot = [
+        _correction_text(rt.jump, out, "vertical", unc.get("jump_sd")),
+        _correction_text(rt.spin_drift, out, "horizontal", unc.get("spin_drift_sd")),
+    ]
     for e in rt.events:
         foot.append(
             f"{e.kind} (Mach {1.2 if e.kind == 'transonic' else 1.0:.1f}) at "
@@ -467,6 +474,80 @@ def drag_notes(profile, low: float | None = None) -> list[str]:
         profile, high if low is None else low, high, "the muzzle" if low is None else "the flight"
     )
     return [note] if note else []
+
+
+RIFLE_DEFAULT_KEYS = ("rifle.twist_direction", "rifle.sight_height", "rifle.zero_range")
+
+
+def estimate_notes(profile, out: Out) -> list[str]:
+    """The footer lines of a result on a bullet estimated from its construction (docs/estimation.md): what is
+    estimated and the uncertainty it puts on Sg, spin drift and jump; and the rifle keys taken by default."""
+    from .. import estimation
+
+    b, lines = profile.bullet, []
+    what = [k for k in ("length", "geometry", "inertia") if b.estimated(k)]
+    if what:
+        names = {"length": "length", "geometry": "shape (CLα, CDα²)", "inertia": "Ix, Iy"}
+        unc = estimation.uncertainty(profile)
+        why = b.estimated("construction")
+        text = f"estimated from construction ({b.construction}, {why}): " + ", ".join(
+            names[k]
+            + (
+                f" {out('small', b.length):.3f} ± {out('small', b.length_sd):.3f} {out.unit('small')}"
+                if k == "length"
+                else ""
+            )
+            for k in what
+        )
+        if unc is not None:
+            text += (
+                f"; Sg {unc['sg']:.2f} ± {unc['sg_sd']:.2f}, spin drift ± {100 * unc['spin_drift_sd']:.3g} %, "
+                f"jump ± {100 * unc['jump_sd']:.3g} % (the estimate's spread on the bundled bullets, "
+                "1 SD, docs/estimation.md)"
+            )
+            if not unc["validated"]:
+                text += f"; no bundled bullet validates the {b.construction} template: take the ± as a least"
+        lines.append(text)
+    taken = [k for k in RIFLE_DEFAULT_KEYS if k in profile.defaults]
+    if taken:
+        rf = profile.rifle
+        shown = {
+            "rifle.twist_direction": "right" if rf.twist_sign > 0 else "left",
+            "rifle.sight_height": f"{out('small', rf.sight_height):g} {out.unit('small')}",
+            "rifle.zero_range": f"{out('range', rf.zero_range):g} {out.unit('range')}",
+        }
+        lines.append("not in the profile, conventional values taken: " + ", ".join(f"{k} {shown[k]}" for k in taken))
+    return lines
+
+
+def estimate_doc(profile, out: Out) -> dict | None:
+    """The JSON ``estimates`` object of a result on an estimated bullet (docs/json.md), None when none."""
+    from .. import estimation
+
+    b = profile.bullet
+    taken = [k for k in RIFLE_DEFAULT_KEYS if k in profile.defaults]
+    sources = {f"bullet.{k}": why for k, why in b.estimates if k != "construction"}
+    if not sources and not taken:
+        return None
+    doc = {
+        "construction": b.construction,
+        "construction_source": b.estimated("construction"),
+        "sources": {**sources, **{k: "default (conventional value)" for k in taken}},
+    }
+    unc = estimation.uncertainty(profile)
+    if unc is not None:
+        doc["uncertainty"] = {
+            "sg": round(unc["sg"], 4),
+            "sg_sd": round(unc["sg_sd"], 4),
+            "spin_drift_relative_sd": round(unc["spin_drift_sd"], 4),
+            "jump_relative_sd": round(unc["jump_sd"], 4),
+            "construction_validated": unc["validated"],
+            f"length_{out.unit('small')}": round(out("small", unc["length"]), 4),
+            f"length_sd_{out.unit('small')}": None
+            if unc["length_sd"] is None
+            else round(out("small", unc["length_sd"]), 4),
+        }
+    return doc
 
 
 def _kv(title: str, items: list[tuple[str, object, str, str]], footer=None, subtitle=None) -> Tabular:

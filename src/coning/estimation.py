@@ -1,0 +1,115 @@
+"""How good the construction estimate is: each bundled profile flown as given and stripped to what a shooter
+knows (weight, diameter, length, BC, construction), compared key by key (docs/estimation.md).
+
+The spread of these comparisons is the uncertainty every estimated result states (``UNCERTAINTY``); the test
+suite recomputes it, so the stated numbers are the method's own record, not chosen.
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+
+from . import solution
+from .constants import YARD
+from .construction import VALIDATED
+from .model import Profile
+from .records import dataclass
+
+STRIPPED = ("geometry", "inertia", "aero")  # what a shooter does not have
+VALIDATION_RANGE = 1000 * YARD  # the issue's "last range": spin drift and jump at 1000 yd
+
+# The relative uncertainty of each estimated result: the largest relative difference of the validation tables
+# (docs/estimation.md; tests/test_estimation.py recomputes them), rounded up to 0.5 %, used as a standard
+# uncertainty (with five bullets the largest difference is about 1.2 SD of their spread: a cautious 1 SD).
+# UNCERTAINTY: the length given (the table of item 6 of issue 20); UNCERTAINTY_NO_LENGTH: the length
+# estimated too (the second table), what a bullet from the library or an a7p file without a length carries.
+UNCERTAINTY = {"sg": 0.035, "ix": 0.025, "iy": 0.05, "spin_drift": 0.05, "jump": 0.055}
+UNCERTAINTY_NO_LENGTH = {"sg": 0.09, "spin_drift": 0.115, "jump": 0.12}
+
+
+@dataclass(frozen=True)
+class Comparison:
+    name: str
+    construction: str
+    values: dict  # quantity -> (with measured data, estimated)
+
+    def error(self, key: str) -> float:
+        ref, est = self.values[key]
+        return est / ref - 1.0
+
+
+def stripped(data: dict) -> dict:
+    """A profile document without what a shooter would not know."""
+    doc = copy.deepcopy(data)
+    for k in STRIPPED:
+        doc["bullet"].pop(k, None)
+    return doc
+
+
+def _numbers(profile: Profile) -> dict:
+    st, _ = solution.stability(profile)
+    mdl = solution.model(profile)
+    dr = solution.drift(profile, [VALIDATION_RANGE], methods=("mpm",))
+    jp = solution.jump(profile, 10 * 0.44704, math.radians(270.0), stab=st)
+    return {
+        "ix": mdl.ix,
+        "iy": mdl.iy,
+        "sg": st.sg,
+        "cm_alpha_2.0": mdl.at(2.0).cm_alpha,
+        "cm_alpha_1.2": mdl.at(1.2).cm_alpha,
+        "spin_drift": abs(dr.rows[-1].mpm),
+        "jump": abs(jp.mccoy) * (VALIDATION_RANGE - 10 * YARD),  # m at the last range (docs/physics.md §4)
+    }
+
+
+def compare(data: dict, source: str, *, length: bool = True) -> Comparison:
+    """One bundled profile: its numbers as given and with STRIPPED removed (and the length too when
+    ``length`` is False: then ``values`` has the length as well)."""
+    from . import profile as P
+
+    given = P.parse_profile(data, source)
+    doc = stripped(data)
+    if not length:
+        doc["bullet"].pop("length", None)
+    est = P.parse_profile(doc, source)
+    a, b = _numbers(given), _numbers(est)
+    if not length:
+        a["length"], b["length"] = given.bullet.length, est.bullet.length
+    return Comparison(given.name, est.bullet.construction or "", {k: (a[k], b[k]) for k in a})
+
+
+def spread(comparisons: list[Comparison], key: str) -> float:
+    """Root-mean-square relative difference of ``key`` over the comparisons (docs/estimation.md)."""
+    errs = [c.error(key) for c in comparisons]
+    return math.sqrt(sum(e * e for e in errs) / len(errs))
+
+
+def _ceil_half_percent(x: float) -> float:
+    return math.ceil(x * 200.0 - 1e-9) / 200.0
+
+
+def stated_uncertainty(comparisons: list[Comparison], keys) -> dict[str, float]:
+    """What ``UNCERTAINTY`` (or ``UNCERTAINTY_NO_LENGTH``) is for these comparisons: the largest relative
+    difference of each key, rounded up to 0.5 %."""
+    return {k: _ceil_half_percent(max(abs(c.error(k)) for c in comparisons)) for k in keys}
+
+
+def uncertainty(profile: Profile) -> dict | None:
+    """The standard uncertainty the estimate puts on Sg (absolute, at the muzzle), spin drift and jump
+    (relative), or None when nothing the coning corrections use is estimated: the validation tables' record
+    (``UNCERTAINTY``, or ``UNCERTAINTY_NO_LENGTH`` when the length is estimated too; docs/estimation.md)."""
+    b = profile.bullet
+    if not (b.estimated("inertia") or b.estimated("length")):
+        return None
+    table = UNCERTAINTY_NO_LENGTH if b.estimated("length") else UNCERTAINTY
+    sg = solution.miller_sg(profile)
+    return {
+        "sg": sg,
+        "sg_sd": table["sg"] * sg,
+        "spin_drift_sd": table["spin_drift"],
+        "jump_sd": table["jump"],
+        "length": b.length,
+        "length_sd": b.length_sd if b.estimated("length") else None,
+        "validated": b.construction in VALIDATED,  # else the stated spread is a least (docs/estimation.md)
+    }
