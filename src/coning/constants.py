@@ -55,3 +55,9 @@ KX_INV2_DEFAULT = (
     9.00  # kx^-2 = m d^2 / Ix of a typical jacketed rifle bullet (paper Eq 93 discussion; docs/physics.md §6)
 )
 TWIST_EFFICIENCY = 0.002567  # e of paper Eq 93: the paper's single data point (docs/physics.md §6)
+
+# --- group size -------------------------------------------------------------------------------
+# The mean extreme spread of an n-shot group of a circular normal, in units of its per-axis SD: computed by
+# simulating 400,000 groups of each size (standard error 0.0015; tests/test_wez.py re-simulates them). A
+# group size quoted by a shooter is an extreme spread, most often of five shots (docs/wez.md).
+GROUP_ES_PER_SD = {3: 2.408, 5: 3.067, 10: 3.813}

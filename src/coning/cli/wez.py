@@ -1,0 +1,270 @@
+"""``coning wez``: hit probability against range with its error budget. Parse flags, call ``wez``, render."""
+
+import math
+from typing import Annotated, Optional
+
+import typer
+
+from ..errors import InputError
+from .common import (
+    ColumnsOpt,
+    FormatOpt,
+    ProfileArg,
+    UnitsOpt,
+    UsageProblem,
+    emit,
+    load,
+    note,
+    parse_ranges,
+    with_correction_options,
+    with_shot_options,
+)
+
+PANEL = "Uncertainties (one standard deviation)"
+# flag -> (default as the user sees it, help)
+DEFAULTS = {
+    "mv_sd": ("10ft/s", "Muzzle-velocity SD; default 10 ft/s, or the [truing.covariance]'s."),
+    "bc_sd": ("2%", "Drag/BC SD: a percentage such as 2% or a BC in lb/in²; default 2%, or the [truing.covariance]'s."),
+    "wind_call_sd": ("1.5mph", "Wind-call SD of the speed (bare number: mph / m/s); default 1.5 mph."),
+    "wind_dir_sd": ("10deg", "Wind-call SD of the direction (bare number: degrees; or 0.5oclock); default 10°."),
+    "range_sd": ("5yd", "Range-estimate SD (bare number: yd / m); default 5 yd."),
+    "precision": (
+        "0.5moa",
+        "Rifle and ammunition precision: a group's extreme spread (0.5moa, 0.15mil; bare "
+        "number: the dial unit); default 0.5 MOA for --group-shots shots.",
+    ),
+    "cant_sd": ("1deg", "Cant SD (bare number: degrees); default 1°."),
+    "zero_sd": (
+        None,
+        "The zero's own uncertainty per axis (0.1moa; bare number: the dial unit); default the "
+        "precision SD over the square root of 5 (the centre of a five-shot zero group).",
+    ),
+}
+TRUING_KEYS = {"mv_sd": "mv", "bc_sd": "bc"}
+FLAGS = {
+    "mv": "--mv-sd",
+    "bc": "--bc-sd",
+    "wind": "--wind-call-sd",
+    "wind_dir": "--wind-dir-sd",
+    "range": "--range-sd",
+    "aim": "--precision",
+    "cant": "--cant-sd",
+    "zero": "--zero-sd",
+}
+_CHECK_FLAGS = {
+    "distance": "--range",
+    "range": "--range-sd",
+    "muzzle_velocity": "--mv-sd",
+    "bc": "--bc-sd",
+    "wind_speed": "--wind-call-sd",
+    "wind_direction": "--wind-dir-sd",
+    "aim": "--precision",
+    "target": "--target",
+    "cant": "--cant-sd",
+    "zero": "--zero-sd",
+    "width": "--interval",
+}
+
+
+def _angle(text: str, prof, out, flag: str) -> float:
+    from .. import units as U
+    from ..output.views import dial_unit
+
+    try:
+        value = U.parse(text.strip(), "angle", default_unit=dial_unit(prof, out))
+    except U.UnitError as exc:
+        raise UsageProblem(f"{flag}: {exc}") from None
+    if not (math.isfinite(value) and value >= 0):
+        raise UsageProblem(f"{flag}: expected an angle >= 0 such as 0.5moa, got {text!r}")
+    return value
+
+
+def parse_interval(text: str) -> float:
+    t = text.strip()
+    try:
+        value = float(t[:-1]) / 100 if t.endswith("%") else float(t)
+    except ValueError:
+        value = math.nan
+    if not (math.isfinite(value) and 0 < value <= 0.5):
+        raise UsageProblem(f"--interval: expected a width such as 2% or 0.02 (above 0, at most 50%), got {text!r}")
+    return value
+
+
+def errors_from(raw: dict, prof, out, distance: float, group_shots: int, correlated: bool):
+    """The flags (None = not given) -> ``wez.Errors`` (SI), each SD's source named; and the group."""
+    from .. import units as U
+    from .. import wez as W
+    from .stats import _quantity, _uncertainty
+
+    sources = {}
+    given = {k: raw[k] for k in DEFAULTS}
+    for k, (default, _) in DEFAULTS.items():
+        src = {"mv_sd": "mv", "bc_sd": "bc", "wind_call_sd": "wind", "wind_dir_sd": "wind_dir"}.get(k)
+        src = src or {"range_sd": "range", "precision": "aim", "cant_sd": "cant", "zero_sd": "zero"}[k]
+        sources[src] = FLAGS[src] if raw[k] is not None else "default"
+        if given[k] is None:
+            given[k] = default
+    from .. import montecarlo as M
+
+    units = U.System(out.system)
+    bc = _uncertainty(
+        {
+            "mv_sd": None,
+            "bc_sd": given["bc_sd"],
+            "wind_sd": None,
+            "wind_dir_sd": None,
+            "range_sd": None,
+            "aim_sd": None,
+        },
+        prof,
+        out.system,
+        distance,
+    ).bc
+    mv = _quantity(given["mv_sd"], "velocity", units.unit("velocity"), "--mv-sd")
+    wind = _quantity(given["wind_call_sd"], "velocity", units.unit("wind"), "--wind-call-sd")
+    rng = _quantity(given["range_sd"], "length", units.unit("range"), "--range-sd")
+    try:
+        wdir = U.parse_angle_spread(given["wind_dir_sd"])
+    except U.UnitError as exc:
+        raise UsageProblem(f"--wind-dir-sd: {exc}") from None
+    es = _angle(given["precision"], prof, out, "--precision")
+    try:
+        precision = W.group_sd(es, group_shots)
+    except InputError as exc:
+        raise UsageProblem(f"--group-shots: {str(exc).partition(': ')[2]}") from None
+    cant = _quantity(given["cant_sd"], "angle", "deg", "--cant-sd")
+    zero = _angle(given["zero_sd"], prof, out, "--zero-sd") if given["zero_sd"] else precision / math.sqrt(5)
+    if raw["zero_sd"] is None:
+        sources["zero"] = "default (precision SD / sqrt 5)"
+    mc = M.Uncertainty(
+        muzzle_velocity=mv, bc=bc, wind_speed=wind, wind_direction=wdir, range=rng, aim=precision, correlated=correlated
+    )
+    return (
+        W.Errors(
+            mc,
+            cant=cant,
+            zero=zero,
+            sources=sources,
+            truing_mv=raw["mv_sd"] is None,
+            truing_drag=raw["bc_sd"] is None,
+        ),
+        (es, group_shots),
+    )
+
+
+def register(app, profile_app) -> None:
+    def sd(name: str):
+        return Annotated[
+            Optional[str],
+            typer.Option(
+                "--" + name.replace("_", "-"), help=DEFAULTS[name][1], rich_help_panel=PANEL, show_default=False
+            ),
+        ]
+
+    @app.command("wez")
+    @with_shot_options
+    @with_correction_options
+    def wez_cmd(
+        profile: ProfileArg = None,
+        range_: Annotated[
+            Optional[str],
+            typer.Option(
+                "--range",
+                "-r",
+                help="Ranges: START:STOP:STEP or a list (yd / m); default 300:1200:100 yd.",
+                show_default=False,
+            ),
+        ] = None,
+        target: Annotated[
+            Optional[list[str]],
+            typer.Option(
+                "--target",
+                "-t",
+                help="A width x height rectangle (18x30in) or a circle's diameter (10in); repeatable; default 18x30in.",
+                show_default=False,
+            ),
+        ] = None,
+        mv_sd: sd("mv_sd") = None,
+        bc_sd: sd("bc_sd") = None,
+        wind_call_sd: sd("wind_call_sd") = None,
+        wind_dir_sd: sd("wind_dir_sd") = None,
+        range_sd: sd("range_sd") = None,
+        precision: sd("precision") = None,
+        group_shots: Annotated[
+            int, typer.Option("--group-shots", help="Shots in a --precision group: 3, 5 or 10.", rich_help_panel=PANEL)
+        ] = 5,
+        cant_sd: sd("cant_sd") = None,
+        zero_sd: sd("zero_sd") = None,
+        interval: Annotated[
+            str,
+            typer.Option("--interval", help="Shots are added until the 95 % interval is at most this wide."),
+        ] = "2%",
+        max_shots: Annotated[int, typer.Option("--max-shots", help="At most this many shots per range.")] = 200_000,
+        seed: Annotated[int, typer.Option("--seed", help="Seed of the Monte Carlo (the same at every range).")] = 1,
+        wind_zones_correlated: Annotated[
+            bool,
+            typer.Option(
+                "--wind-zones-correlated",
+                help="One wind error for every wind zone (default: each zone read with its own error).",
+                rich_help_panel=PANEL,
+            ),
+        ] = False,
+        units: UnitsOpt = None,
+        fmt: FormatOpt = "table",
+        columns: ColumnsOpt = None,
+        corrections: dict = None,
+        overrides: dict = None,
+    ):
+        """Weapon employment zone: first-round hit probability against range, with the error budget.
+
+        A Monte Carlo (more shots until its 95 % interval is narrow enough) and the linearised Gaussian
+        estimate beside it, for each target; the ranges where the hit probability falls below 90 % and 50 %;
+        and each error source's share of the miss. A trued profile's [truing.covariance] gives the MV and
+        drag SDs (with their correlation) unless --mv-sd or --bc-sd is given.
+
+        Example: coning wez --range 300:1200:100 --target 18x30in --target 10in --precision 0.75moa
+        """
+        from .. import wez as W
+        from ..output import wez_view
+        from .stats import parse_target
+
+        prof, out = load(profile, overrides, units)
+        if seed < 0:
+            raise UsageProblem(f"--seed: expected a whole number >= 0, got {seed}")
+        if not 100 <= max_shots <= 100_000_000:
+            raise UsageProblem(f"--max-shots: expected 100 to 100,000,000, got {max_shots}")
+        width = parse_interval(interval)
+        default_ranges = (
+            tuple(r * 0.9144 for r in range(300, 1201, 100))
+            if out.system == "imperial"
+            else tuple(float(r) for r in range(300, 1101, 100))
+        )
+        distances = [d for d in parse_ranges(range_, out.system, default_ranges) if d > 0]
+        if not distances:
+            raise UsageProblem("--range: expected at least one range beyond the muzzle")
+        raw_targets = list(target) if target else ["18x30in"]
+        targets = [parse_target(t, out.system) for t in raw_targets]
+        raw = dict(
+            mv_sd=mv_sd,
+            bc_sd=bc_sd,
+            wind_call_sd=wind_call_sd,
+            wind_dir_sd=wind_dir_sd,
+            range_sd=range_sd,
+            precision=precision,
+            cant_sd=cant_sd,
+            zero_sd=zero_sd,
+        )
+        errors, group = errors_from(raw, prof, out, distances[0], group_shots, wind_zones_correlated)
+        try:
+            result = W.compute(
+                prof, distances, errors, targets, seed, width=width, max_shots=max_shots, group=group, **corrections
+            )
+        except InputError as exc:
+            key, _, why = str(exc).partition(": ")
+            raise UsageProblem(f"{_CHECK_FLAGS.get(key, '--' + key)}: {why}") from None
+        tab, doc = wez_view.view(result, prof, out, raw_targets)
+        if any(
+            h.shots >= max_shots and h.interval[1] - h.interval[0] > width for _, hits, _ in result.ranges for h in hits
+        ):
+            note(f"coning: note: --max-shots {max_shots:,} reached before the interval was {interval} wide")
+        emit([tab], fmt, doc, columns)
