@@ -162,6 +162,8 @@ def samples(scratch: Path) -> list[list[str]]:
                 *u,
             ],
             ["simulate", "--duration", "0.05", *u],
+            ["wez", "--range", "300,900", "--target", "18x30in", "--target", "10in", "--max-shots", "2000", *u],
+            ["wez", str(scratch / "trued.toml"), "--range", "600", "--max-shots", "1000", "--bc-sd", "1%", *u],
             # the optional columns of tables and cards (docs/cards.md)
             [
                 "table",

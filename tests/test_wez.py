@@ -1,0 +1,166 @@
+"""coning wez: hit probability against range, the linearised estimate beside it, the error budget and the
+MV and drag SDs a trued profile's covariance gives (issue 24)."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+from scipy.special import erf
+
+from coning import montecarlo as M
+from coning import profile as P
+from coning import table as T
+from coning import wez as W
+from coning.constants import GROUP_ES_PER_SD, INCH, MOA, YARD
+
+BUNDLED = Path(P.__file__).parent / "profiles" / "6.5cm-140-eldm.toml"
+RECT = M.Target(18 * INCH, 30 * INCH, circle=False)
+
+
+def _errors(**kw) -> W.Errors:
+    cant = kw.pop("cant", 0.0)
+    zero = kw.pop("zero", 0.0)
+    rho = kw.pop("correlation", 0.0)
+    return W.Errors(M.Uncertainty(**kw), cant=cant, zero=zero, correlation=rho)
+
+
+def test_the_group_factors_are_the_mean_extreme_spread_of_a_circular_normal():
+    rng = np.random.default_rng(7)
+    for n, factor in GROUP_ES_PER_SD.items():
+        p = rng.standard_normal((100_000, n, 2))
+        d = p[:, :, None, :] - p[:, None, :, :]
+        es = np.sqrt((d * d).sum(-1)).max(axis=(1, 2))
+        assert es.mean() == pytest.approx(factor, abs=4 * es.std() / math.sqrt(len(es)) + 0.0005)
+
+
+@pytest.mark.parametrize("yards, sigma_moa, size", [(600, 1.0, (12, 18)), (1000, 0.5, (6, 10)), (300, 2.0, (8, 4))])
+def test_precision_alone_is_the_product_of_two_error_functions(yards, sigma_moa, size):
+    prof = P.load(str(BUNDLED))
+    d = yards * YARD
+    target = M.Target(size[0] * INCH, size[1] * INCH, circle=False)
+    rp = W.prepare(prof, d, _errors(aim=sigma_moa * MOA), [target])
+    (hit,) = W.run(rp, [target], seed=3, width=0.01)
+    s = d * math.tan(sigma_moa * MOA)  # the aim moves the impact by d tan(angle)
+    exact = erf(target.width / (2 * math.sqrt(2) * s)) * erf(target.height / (2 * math.sqrt(2) * s))
+    lo, hi = hit.interval
+    assert hi - lo <= 0.01
+    assert lo <= exact <= hi
+    assert W.linearised(rp).hit_probability(target) == pytest.approx(exact, abs=2e-4)
+
+
+def test_the_gaussian_circle_is_the_rayleigh_distribution():
+    r, s = 0.1, 0.07
+    circle = M.Target(2 * r, 2 * r, circle=True)
+    exact = 1 - math.exp(-(r * r) / (2 * s * s))
+    assert W.gaussian_hit(circle, (0.0, 0.0), ((s * s, 0.0), (0.0, s * s))) == pytest.approx(exact, abs=1e-6)
+    # a correlated rectangle: the bivariate normal against a brute-force grid integral
+    cov = np.array([[0.04, 0.018], [0.018, 0.02]])
+    rect = M.Target(0.3, 0.2, circle=False)
+    xs, ys = np.meshgrid(np.linspace(-0.15, 0.15, 1201), np.linspace(-0.1, 0.1, 801))
+    pts = np.stack([xs - 0.02, ys + 0.01], axis=-1)
+    inv = np.linalg.inv(cov)
+    dens = np.exp(-0.5 * np.einsum("...i,ij,...j", pts, inv, pts)) / (2 * math.pi * math.sqrt(np.linalg.det(cov)))
+    grid = np.trapezoid(np.trapezoid(dens, dx=0.2 / 800, axis=0), dx=0.3 / 1200)
+    assert W.gaussian_hit(rect, (0.02, -0.01), cov) == pytest.approx(grid, abs=1e-5)
+
+
+def test_mv_sd_alone_the_monte_carlo_and_the_linearised_estimate_agree_within_two_points():
+    prof = P.load(str(BUNDLED))
+    strip = M.Target(18 * INCH, 6 * INCH, circle=False)
+    for yards in (800, 1000, 1200):
+        rp = W.prepare(prof, yards * YARD, _errors(muzzle_velocity=15 * 0.3048), [strip])
+        (hit,) = W.run(rp, [strip], seed=5, width=0.01)
+        lin = W.linearised(rp)
+        assert 0.1 < hit.probability < 0.99
+        assert abs(hit.probability - lin.hit_probability(strip)) < 0.02
+        assert lin.share("mv") == pytest.approx(1.0)
+
+
+def _trued(tmp_path, covariance: str) -> str:
+    text = BUNDLED.read_text(encoding="utf-8")
+    text += '\n[truing]\nmethod = "drag"\ndrag_scale = [[0.9, 1.05]]\n' + covariance
+    path = tmp_path / "trued.toml"
+    path.write_text(text, encoding="utf-8")
+    return str(path)
+
+
+def test_a_trued_covariance_widens_the_drag_share_by_what_it_implies(tmp_path):
+    """The covariance's drag SD, the drag at that SD either side flown by ``coning table`` (its drop from the
+    bore, so each flies the same bore angle), gives the vertical variance the drag adds."""
+    var = 0.02**2
+    ref = _trued(tmp_path, f'[truing.covariance]\nparameters = ["drag_scale"]\nmatrix = [[{var}]]\n')
+    prof = P.load(ref)
+    d = 1000 * YARD
+    base = dict(muzzle_velocity=3.0, wind_speed=0.5, range=2.0, aim=0.2 * MOA)
+    exact = W.prepare(prof, d, _errors(**base), [RECT])  # drag held exact
+    given = W.Errors(M.Uncertainty(**base), truing_drag=True)
+    trued = W.prepare(prof, d, given, [RECT])
+    assert trued.errors.uncertainty.bc == pytest.approx(math.sqrt(var) / 1.05)
+    assert trued.errors.sources["bc"] == "[truing.covariance] drag_scale"
+    lin0, lin1 = W.linearised(exact), W.linearised(trued)
+    assert lin0.share("bc") == 0.0
+
+    sd = math.sqrt(var)  # of the multiplier itself: the drag moves by sd / 1.05 of itself
+    drops = []
+    for f in (1.05 - sd, 1.05 + sd):
+        (tmp_path / "k.toml").write_text(
+            BUNDLED.read_text(encoding="utf-8") + f'\n[truing]\nmethod = "drag"\ndrag_scale = [[0.9, {f}]]\n',
+            encoding="utf-8",
+        )
+        drops.append(T.build(P.load(str(tmp_path / "k.toml")), [d]).rows[0].drop_bore)
+    implied = ((drops[1] - drops[0]) / 2) ** 2
+    assert lin1.parts["bc"][1] == pytest.approx(implied, rel=0.02)
+    total0 = lin0.covariance[0][0] + lin0.covariance[1][1]
+    assert lin1.share("bc") == pytest.approx(implied / (total0 + implied), rel=0.02)
+
+
+def test_the_covariance_correlation_is_kept_and_the_mv_comes_from_it(tmp_path):
+    mv_var, drag_var, cov = 3.0**2, 0.015**2, 0.8 * 3.0 * 0.015
+    ref = _trued(
+        tmp_path,
+        '[truing.covariance]\nparameters = ["muzzle_velocity", "drag_scale@0.90"]\n'
+        f"matrix = [[{mv_var}, {cov}], [{cov}, {drag_var}]]\n",
+    )
+    prof = P.load(ref)
+    e = W.Errors(M.Uncertainty(), truing_mv=True, truing_drag=True)
+    rp = W.prepare(prof, 900 * YARD, e, [RECT])
+    assert rp.errors.uncertainty.muzzle_velocity == pytest.approx(3.0)
+    assert rp.errors.correlation == pytest.approx(-0.8)  # a larger drag is a smaller BC
+    lin = W.linearised(rp)
+    # faster and more drag nearly cancel on the vertical: the pair's variance is below the two apart
+    apart = W.linearised(W.prepare(prof, 900 * YARD, W.Errors(rp.errors.uncertainty), [RECT]))
+    assert lin.covariance[1][1] < apart.covariance[1][1]
+    draws = W._draws(rp, 1)(20_000)
+    assert np.corrcoef(draws["mv"], draws["bc"])[0, 1] == pytest.approx(-0.8, abs=0.01)
+
+
+def test_the_command_json_names_each_sd_and_its_source(coning_json, tmp_path):
+    ref = _trued(tmp_path, '[truing.covariance]\nparameters = ["muzzle_velocity"]\nmatrix = [[4.0]]\n')
+    doc = coning_json("wez", ref, "--range", "500,1000", "--target", "18x30in", "--target", "10in", "--bc-sd", "1%")
+    assert doc["schema"] == "coning.wez"
+    u = doc["uncertainty"]
+    assert u["mv_sd_source"] == "[truing.covariance]" and u["mv_sd_fps"] == pytest.approx(2.0 / 0.3048, abs=1e-3)
+    assert u["drag_sd_source"] == "--bc-sd" and u["drag_sd_pct"] == 1.0
+    assert u["precision_sd_moa"] == pytest.approx(0.5 / GROUP_ES_PER_SD[5], abs=1e-4)
+    rows = doc["rows"]
+    assert [r["range_yd"] for r in rows] == [500, 1000, 500, 1000] and [r["target"] for r in rows] == [0, 0, 1, 1]
+    for r in rows:
+        assert r["hit_probability_high"] - r["hit_probability_low"] <= 0.02
+        assert sum(r["budget"].values()) == pytest.approx(1.0, abs=1e-4)
+    assert rows[0]["hit_probability"] > rows[1]["hit_probability"]
+
+
+def test_bad_flags_are_one_line_and_exit_2(coning):
+    for args, flag in (
+        (["--precision", "fast"], "--precision"),
+        (["--target", "0in"], "--target"),
+        (["--interval", "90%"], "--interval"),
+        (["--group-shots", "4"], "--group-shots"),
+        (["--cant-sd", "45deg"], "--cant-sd"),
+    ):
+        r = coning("wez", "--range", "500", *args)
+        assert r.returncode == 2, r.stderr
+        assert r.stderr.count("\n") == 1 and flag in r.stderr
