@@ -61,9 +61,9 @@ def full_app() -> typer.Typer:
     """The app with every command: the card, plot, profile, Monte Carlo and 6-DoF commands live in
     their own modules, added here (start-up of the core commands does not pay for them)."""
     if not _REGISTERED:
-        from . import batch, field, hunting, interop, profiles, reticle, schema, sim, stats, truing, wez
+        from . import batch, compare, field, hunting, interop, profiles, reticle, schema, sim, stats, truing, wez
 
-        for module in (field, profiles, stats, sim, interop, hunting, truing, wez, reticle, batch, schema):
+        for module in (field, profiles, stats, sim, interop, hunting, truing, wez, reticle, compare, batch, schema):
             module.register(app, profile_app)
         _REGISTERED.append("all")
     return app
