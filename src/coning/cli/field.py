@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import sys
 from pathlib import Path
 from typing import Annotated, Optional
@@ -120,6 +121,26 @@ def register(app, profile_app) -> None:
         min_energy: MinEnergyOpt = None,
         min_velocity: MinVelocityOpt = None,
         come_ups: ComeUpsOpt = "absolute",
+        reticle: Annotated[
+            Optional[str],
+            typer.Option(
+                "--reticle",
+                help="Add a hold column on this reticle (mil-dot, mil-hash, moa-hash or a file).",
+                show_default=False,
+            ),
+        ] = None,
+        magnification: Annotated[
+            Optional[float],
+            typer.Option("--magnification", help="A second-focal-plane reticle's magnification.", show_default=False),
+        ] = None,
+        wez_target: Annotated[
+            Optional[str],
+            typer.Option(
+                "--wez-target",
+                help="Add a hit % column for this target (18x30in, 10in), from coning wez.",
+                show_default=False,
+            ),
+        ] = None,
         overrides: dict = None,
     ):
         """Printable dope card: elevation and clicks, wind holds (with spin drift and crosswind jump), transonic range.
@@ -173,6 +194,8 @@ def register(app, profile_app) -> None:
                 from ..output import hunting_view
 
                 card = hunting_view.add_to_card(card, tables.base, hunting.compute(tables.base, extra), view)
+            if reticle is not None or wez_target is not None:
+                card = _card_wez(card, tables.base, view, reticle, magnification, wez_target)
             if fmt in R.BINARY_FORMATS:
                 files.write_atomic(out, lambda fh: R.draw(card, fh, fmt), force=force)
             else:
@@ -232,3 +255,36 @@ def _plot_ranges(prof, view) -> tuple[float, ...]:
     stop = max(prof.table.ranges) if prof.table.ranges else view.si("range", 1000)
     step = view.si("range", 10 if view("range", stop) <= 1500 else 25)
     return range_list(0.0, stop, step)
+
+
+def _card_wez(card, base, view, reticle, magnification, wez_target):
+    """The card's hold column on a reticle and its WEZ column (docs/wez.md)."""
+    from .. import reticle as RT
+    from ..errors import InputError
+    from ..output import card_wez
+
+    ret = hits = None
+    if reticle is not None:
+        try:
+            ret = RT.load(reticle)
+        except InputError as exc:
+            raise UsageProblem(f"--reticle: {exc}") from None
+        if magnification is not None and not (math.isfinite(magnification) and 0 < magnification <= 200):
+            raise UsageProblem(f"--magnification: expected a number above 0 and at most 200, got {magnification}")
+    if wez_target is not None:
+        from .. import wez as W
+        from .stats import parse_target
+        from .wez import DEFAULTS, errors_from
+
+        tgt = parse_target(wez_target, view.system)
+        ranges = [r.range for r in base.rows if r.range > 0]
+        if ranges:
+            errors, _ = errors_from({k: None for k in DEFAULTS}, base.profile, view, ranges[0], 5, False)
+            res = W.compute(base.profile, ranges, errors, [tgt], 1)
+            by = {rp.mc.distance: hs[0] for rp, hs, _ in res.ranges}
+        else:
+            by = {}
+        hits = [by.get(r.range) for r in base.rows]
+    return card_wez.add_to_card(
+        card, base, view, reticle=ret, magnification=magnification, hits=hits, target_text=wez_target or ""
+    )
