@@ -164,3 +164,11 @@ def test_bad_flags_are_one_line_and_exit_2(coning):
         r = coning("wez", "--range", "500", *args)
         assert r.returncode == 2, r.stderr
         assert r.stderr.count("\n") == 1 and flag in r.stderr
+
+
+def test_the_plot_is_written_and_named(coning_json, tmp_path):
+    out = tmp_path / "wez.svg"
+    doc = coning_json("wez", "--range", "300,600,900", "--max-shots", "2000", "--plot", str(out))
+    assert doc["plot"] == str(out)
+    text = out.read_text(encoding="utf-8")
+    assert text.startswith("<?xml") and "<svg" in text

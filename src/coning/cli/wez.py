@@ -8,6 +8,7 @@ import typer
 from ..errors import InputError
 from .common import (
     ColumnsOpt,
+    ForceOpt,
     FormatOpt,
     ProfileArg,
     UnitsOpt,
@@ -209,6 +210,15 @@ def register(app, profile_app) -> None:
                 rich_help_panel=PANEL,
             ),
         ] = False,
+        plot: Annotated[
+            Optional[str],
+            typer.Option(
+                "--plot",
+                help="Also draw hit probability and the budget against range: .png, .pdf or .svg (matplotlib).",
+                show_default=False,
+            ),
+        ] = None,
+        force: ForceOpt = False,
         units: UnitsOpt = None,
         fmt: FormatOpt = "table",
         columns: ColumnsOpt = None,
@@ -228,6 +238,18 @@ def register(app, profile_app) -> None:
         from ..output import wez_view
         from .stats import parse_target
 
+        if plot is not None:
+            from pathlib import Path
+
+            from .. import files
+            from ..output import wez_plot
+            from ..output.cardrender import require_matplotlib
+
+            kind = Path(plot).suffix.lower().lstrip(".")
+            if kind not in wez_plot.FORMATS:
+                raise UsageProblem(f"--plot {plot}: expected a .png, .pdf or .svg file")
+            require_matplotlib("WEZ plots")
+            files.check_writable(plot, force=force, flag="--plot")
         prof, out = load(profile, overrides, units)
         if seed < 0:
             raise UsageProblem(f"--seed: expected a whole number >= 0, got {seed}")
@@ -263,6 +285,13 @@ def register(app, profile_app) -> None:
             key, _, why = str(exc).partition(": ")
             raise UsageProblem(f"{_CHECK_FLAGS.get(key, '--' + key)}: {why}") from None
         tab, doc = wez_view.view(result, prof, out, raw_targets)
+        if plot is not None:
+            title = f"WEZ: {prof.name}"
+            files.write_atomic(
+                plot, lambda fh: wez_plot.draw(result, out, raw_targets, title, fh, kind), force=force, flag="--plot"
+            )
+            doc["plot"] = plot
+            note(f"wrote {plot}")
         if any(
             h.shots >= max_shots and h.interval[1] - h.interval[0] > width for _, hits, _ in result.ranges for h in hits
         ):
