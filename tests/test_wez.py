@@ -172,3 +172,20 @@ def test_the_plot_is_written_and_named(coning_json, tmp_path):
     assert doc["plot"] == str(out)
     text = out.read_text(encoding="utf-8")
     assert text.startswith("<?xml") and "<svg" in text
+
+
+def test_an_outline_integrates_as_the_rectangle_it_draws_and_the_silhouette_agrees_with_the_monte_carlo():
+    w, h = 0.4, 0.7
+    box = W.Polygon(((-w / 2, -h / 2), (w / 2, -h / 2), (w / 2, h / 2), (-w / 2, h / 2)), w, h)
+    cov = ((0.03, 0.004), (0.004, 0.05))
+    assert W.gaussian_hit(box, (0.01, -0.02), cov) == pytest.approx(
+        W.gaussian_hit(M.Target(w, h, circle=False), (0.01, -0.02), cov), abs=1e-4
+    )
+    sil = W.silhouette(18 * INCH, 30 * INCH)
+    inside = sil.hits(np.array([0.0, 0.2 * 18 * INCH, 0.45 * 18 * INCH]), np.array([0.0, 0.45 * 30 * INCH, 0.0]))
+    assert inside.tolist() == [True, False, True]  # the centre; beside the head; the side of the torso
+    prof = P.load(str(BUNDLED))
+    rp = W.prepare(prof, 800 * YARD, _errors(aim=1.0 * MOA), [sil])
+    (hit,) = W.run(rp, [sil], seed=11, width=0.01)
+    lo, hi = hit.interval
+    assert lo <= W.linearised(rp).hit_probability(sil) <= hi

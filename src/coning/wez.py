@@ -57,6 +57,60 @@ CHUNK = 5_000  # shots per batch of the adaptive run
 QUADRATURE = 96  # Gauss-Legendre nodes of the bivariate normal's integral
 
 
+# A generic IPSC-like silhouette (not any match's official target): a torso with chamfered corners and a
+# head, as fractions of the overall width (x, right) and height (y, up) about the centre of its bounding box.
+SILHOUETTE = (
+    (-0.35, -0.5), (0.35, -0.5), (0.5, -0.3), (0.5, 0.15), (0.35, 0.3), (0.15, 0.3), (0.15, 0.5),
+    (-0.15, 0.5), (-0.15, 0.3), (-0.35, 0.3), (-0.5, 0.15), (-0.5, -0.3),
+)  # fmt: skip
+
+
+@dataclass(frozen=True)
+class Polygon:
+    """A target outline (vertices in m, right and up of the aim point, in order); ``width``/``height`` its
+    bounding box (what ``montecarlo.check`` checks)."""
+
+    vertices: tuple[tuple[float, float], ...]
+    width: float
+    height: float
+    shape: str = "polygon"
+    circle: bool = False
+
+    def hits(self, horizontal: np.ndarray, vertical: np.ndarray) -> np.ndarray:
+        """Even-odd ray casting toward +x."""
+        inside = np.zeros(np.shape(horizontal), dtype=bool)
+        v = self.vertices
+        for (x1, y1), (x2, y2) in zip(v, v[1:] + v[:1]):
+            if y1 == y2:
+                continue
+            crosses = (vertical >= min(y1, y2)) & (vertical < max(y1, y2))
+            x_at = x1 + (vertical - y1) * (x2 - x1) / (y2 - y1)
+            inside ^= crosses & (horizontal < x_at)
+        return inside
+
+    def intervals(self, x: np.ndarray) -> list[list[tuple[float, float]]]:
+        """At each x, the y-intervals inside the outline."""
+        v = self.vertices
+        out = []
+        for xi in x:
+            ys = []
+            for (x1, y1), (x2, y2) in zip(v, v[1:] + v[:1]):
+                if x1 == x2 or not (min(x1, x2) <= xi < max(x1, x2)):
+                    continue
+                ys.append(y1 + (xi - x1) * (y2 - y1) / (x2 - x1))
+            ys.sort()
+            out.append(list(zip(ys[::2], ys[1::2])))
+        return out
+
+    def transposed(self) -> Polygon:
+        return Polygon(tuple((y, x) for x, y in self.vertices), self.height, self.width, self.shape)
+
+
+def silhouette(width: float, height: float) -> Polygon:
+    """The generic IPSC-like silhouette of that overall width and height, centred on the aim point."""
+    return Polygon(tuple((x * width, y * height) for x, y in SILHOUETTE), width, height, "silhouette")
+
+
 def group_sd(extreme_spread: float, shots: int = 5) -> float:
     """The per-axis SD of a circular normal whose ``shots``-shot groups have this mean extreme spread."""
     if shots not in GROUP_ES_PER_SD:
@@ -329,6 +383,8 @@ def gaussian_hit(target, mean, covariance) -> float:
     is the product of two error functions; a circle is integrated in its principal axes)."""
     mu = np.array(mean, dtype=float)
     C = np.array(covariance, dtype=float)
+    if isinstance(target, Polygon):
+        return _polygon_hit(target, mu, C)
     if target.circle:
         w, V = np.linalg.eigh(C)
         mu = V.T @ mu
@@ -356,6 +412,33 @@ def gaussian_hit(target, mean, covariance) -> float:
             inner = ndtr((y - cond_mu) / cond_sd) - ndtr((-y - cond_mu) / cond_sd)
         else:
             inner = (np.abs(cond_mu) <= y).astype(float)
+    return float(np.clip(0.5 * (b - a) * np.sum(weights * pdf * inner), 0.0, 1.0))
+
+
+def _polygon_hit(target: Polygon, mu: np.ndarray, C: np.ndarray) -> float:
+    """``gaussian_hit`` of an outline: x by Gauss-Legendre quadrature (many nodes: the outline has corners),
+    y by the conditional normal's CDF over the outline's intervals at each x."""
+    if C[1, 1] > C[0, 0]:
+        target, mu, C = target.transposed(), mu[::-1], C[::-1, ::-1]
+    sx = math.sqrt(max(C[0, 0], 0.0))
+    if sx == 0.0:
+        return float(target.hits(np.array([mu[0]]), np.array([mu[1]]))[0])
+    a, b = max((-0.5 * target.width - mu[0]) / sx, -9.0), min((0.5 * target.width - mu[0]) / sx, 9.0)
+    if b <= a:
+        return 0.0
+    nodes, weights = np.polynomial.legendre.leggauss(4 * QUADRATURE)
+    u = 0.5 * (b - a) * nodes + 0.5 * (a + b)
+    x = mu[0] + sx * u
+    pdf = np.exp(-0.5 * u * u) / math.sqrt(2 * math.pi)
+    cond_mu = mu[1] + C[0, 1] / C[0, 0] * (x - mu[0])
+    cond_sd = math.sqrt(max(C[1, 1] - C[0, 1] ** 2 / C[0, 0], 0.0))
+    inner = np.zeros_like(x)
+    for k, spans in enumerate(target.intervals(x)):
+        for y0, y1 in spans:
+            if cond_sd > 0:
+                inner[k] += ndtr((y1 - cond_mu[k]) / cond_sd) - ndtr((y0 - cond_mu[k]) / cond_sd)
+            else:
+                inner[k] += float(y0 <= cond_mu[k] <= y1)
     return float(np.clip(0.5 * (b - a) * np.sum(weights * pdf * inner), 0.0, 1.0))
 
 

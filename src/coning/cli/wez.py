@@ -91,6 +91,23 @@ def parse_interval(text: str) -> float:
     return value
 
 
+def parse_any_target(text: str, system: str):
+    """``18x30in``, ``10in`` (``coning montecarlo``'s) or ``silhouette:18x30in`` (the generic IPSC-like outline
+    of that overall width x height)."""
+    from .. import wez as W
+    from .stats import parse_target
+
+    t = text.strip()
+    if t.lower().startswith("silhouette:"):
+        box = parse_target(t.split(":", 1)[1], system)
+        if box.circle:
+            raise UsageProblem(
+                f"--target: a silhouette is given as width x height such as silhouette:18x30in, got {text!r}"
+            )
+        return W.silhouette(box.width, box.height)
+    return parse_target(t, system)
+
+
 def errors_from(raw: dict, prof, out, distance: float, group_shots: int, correlated: bool):
     """The flags (None = not given) -> ``wez.Errors`` (SI), each SD's source named; and the group."""
     from .. import units as U
@@ -181,7 +198,8 @@ def register(app, profile_app) -> None:
             typer.Option(
                 "--target",
                 "-t",
-                help="A width x height rectangle (18x30in) or a circle's diameter (10in); repeatable; default 18x30in.",
+                help="A width x height rectangle (18x30in), a circle's diameter (10in), or a generic IPSC-like "
+                "silhouette of that overall size (silhouette:18x30in); repeatable; default 18x30in.",
                 show_default=False,
             ),
         ] = None,
@@ -236,7 +254,6 @@ def register(app, profile_app) -> None:
         """
         from .. import wez as W
         from ..output import wez_view
-        from .stats import parse_target
 
         if plot is not None:
             from pathlib import Path
@@ -265,7 +282,7 @@ def register(app, profile_app) -> None:
         if not distances:
             raise UsageProblem("--range: expected at least one range beyond the muzzle")
         raw_targets = list(target) if target else ["18x30in"]
-        targets = [parse_target(t, out.system) for t in raw_targets]
+        targets = [parse_any_target(t, out.system) for t in raw_targets]
         raw = dict(
             mv_sd=mv_sd,
             bc_sd=bc_sd,

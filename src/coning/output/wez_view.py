@@ -25,6 +25,8 @@ ESTIMATE = (
 
 def target_text(t, out) -> str:
     d = out.unit("drop")
+    if getattr(t, "shape", "") == "silhouette":
+        return f"{out('drop', t.width):.4g} x {out('drop', t.height):.4g} {d} silhouette"
     if t.circle:
         return f"{out('drop', t.width):.4g} {d} circle"
     return f"{out('drop', t.width):.4g} x {out('drop', t.height):.4g} {d}"
@@ -116,7 +118,7 @@ def view(result, prof, out, raw_targets: list[str]):
         probs = [hits[ti].probability for _, hits, _ in result.ranges]
         lin = [linear.hit_probability(t) for _, _, linear in result.ranges]
         distances = [rp.mc.distance for rp, _, _ in result.ranges]
-        tdoc = {"text": raw_targets[ti], "shape": "circle" if t.circle else "rectangle"}
+        tdoc = {"text": raw_targets[ti], "shape": getattr(t, "shape", "circle" if t.circle else "rectangle")}
         if t.circle:
             tdoc[out.key("drop", "diameter")] = clean(out("drop", t.width), 4)
         else:
