@@ -33,3 +33,9 @@ def test_a_target_adds_the_hit_probability_and_one_load_is_refused(coning, conin
     assert all(0 < c["hit_probability"] <= 1 and c["hit_probability_se"] > 0 for c in cells)
     p = coning("compare", "paper-308-168", "--range", "600")
     assert p.returncode == 2 and "two to eight" in p.stderr
+
+
+def test_the_overlay_plot_is_written(coning_json, tmp_path):
+    out = tmp_path / "cmp.svg"
+    doc = coning_json("compare", "paper-308-168", "m118lr-175", "--range", "100:600:100", "--plot", str(out))
+    assert doc["plot"] == str(out) and "<svg" in out.read_text(encoding="utf-8")

@@ -189,3 +189,14 @@ def test_an_outline_integrates_as_the_rectangle_it_draws_and_the_silhouette_agre
     (hit,) = W.run(rp, [sil], seed=11, width=0.01)
     lo, hi = hit.interval
     assert lo <= W.linearised(rp).hit_probability(sil) <= hi
+
+
+def test_without_a_covariance_the_fits_standard_errors_give_the_sds(tmp_path):
+    ref = _trued(
+        tmp_path, '[truing.standard_errors]\nmuzzle_velocity = "9.0 ft/s"\ndrag_scale = 0.021\ncorrelation = 0.5\n'
+    )
+    rp = W.prepare(P.load(ref), 900 * YARD, W.Errors(M.Uncertainty(), truing_mv=True, truing_drag=True), [RECT])
+    assert rp.errors.uncertainty.muzzle_velocity == pytest.approx(9.0 * 0.3048)
+    assert rp.errors.uncertainty.bc == pytest.approx(0.021 / 1.05)
+    assert rp.errors.correlation == pytest.approx(-0.5)
+    assert rp.errors.sources["mv"] == "[truing.standard_errors]"

@@ -142,15 +142,27 @@ class Errors:
 
 
 def from_truing(truing: Truing | None, mach: float) -> dict:
-    """What a fit's covariance says of the MV (m/s) and the drag (relative SD of the drag, at ``mach``):
+    """What a fit's covariance (or, without one, its standard errors and correlation) says of the MV (m/s) and the drag (relative SD of the drag, at ``mach``):
     {"mv": sd, "drag": sd, "rho": correlation of the MV and drag errors, "drag_parameter": name}; empty
     without one. The drag is the whole-curve multiplier "drag_scale" or else the "drag_scale@M" knot nearest
     the Mach flown at the target; its SD is relative to the trued scale there."""
-    if truing is None or not truing.covariance_parameters:
+    if truing is None:
         return {}
-    names = list(truing.covariance_parameters)
-    cov = np.array(truing.covariance, dtype=float)
-    out: dict = {}
+    if truing.covariance_parameters:
+        names = list(truing.covariance_parameters)
+        cov = np.array(truing.covariance, dtype=float)
+        label = "[truing.covariance]"
+    else:  # ``coning true fit``'s standard errors and correlation: the same covariance, written apart
+        se = truing.standard_errors
+        names = [n for n in ("muzzle_velocity", "drag_scale") if se.get(n)]
+        if not names:
+            return {}
+        sd = np.array([se[n] for n in names], dtype=float)
+        cov = np.diag(sd * sd)
+        if len(names) == 2 and se.get("correlation") is not None:
+            cov[0, 1] = cov[1, 0] = float(se["correlation"]) * sd[0] * sd[1]
+        label = "[truing.standard_errors]"
+    out: dict = {"label": label}
     i = names.index("muzzle_velocity") if "muzzle_velocity" in names else None
     if i is not None and cov[i, i] > 0:
         out["mv"] = math.sqrt(cov[i, i])
@@ -192,14 +204,14 @@ def prepare(profile: Profile, distance: float, errors: Errors, targets, **correc
     parameter = ""
     if errors.truing_mv and "mv" in cov:
         unc = replace(unc, muzzle_velocity=cov["mv"])
-        sources["mv"] = "[truing.covariance]"
+        sources["mv"] = cov["label"]
     if errors.truing_drag and "drag" in cov:
         unc = replace(unc, bc=cov["drag"])
-        sources["bc"] = f"[truing.covariance] {cov['drag_parameter']}"
+        sources["bc"] = f"{cov['label']} {cov['drag_parameter']}"
         parameter = cov["drag_parameter"]
     if errors.truing_mv and errors.truing_drag and "rho" in cov:
         rho = -cov["rho"]  # a larger drag is a smaller BC
-        sources["correlation"] = "[truing.covariance]"
+        sources["correlation"] = cov["label"]
     errors = replace(errors, uncertainty=unc, correlation=rho, sources=sources)
     check(profile, distance, errors, targets)
     if unc != mc.uncertainty:

@@ -6,11 +6,13 @@ import typer
 
 from .common import (
     ColumnsOpt,
+    ForceOpt,
     FormatOpt,
     UnitsOpt,
     UsageProblem,
     emit,
     load,
+    note,
     parse_ranges,
     with_correction_options,
     with_shot_options,
@@ -40,6 +42,15 @@ def register(app, profile_app) -> None:
                 show_default=False,
             ),
         ] = None,
+        plot: Annotated[
+            Optional[str],
+            typer.Option(
+                "--plot",
+                help="Also draw the come-ups and wind holds overlaid: .png, .pdf or .svg (matplotlib).",
+                show_default=False,
+            ),
+        ] = None,
+        force: ForceOpt = False,
         units: UnitsOpt = None,
         fmt: FormatOpt = "table",
         columns: ColumnsOpt = None,
@@ -58,6 +69,18 @@ def register(app, profile_app) -> None:
 
         if not 2 <= len(profiles) <= 8:
             raise UsageProblem(f"PROFILES: expected two to eight profiles, got {len(profiles)}")
+        if plot is not None:
+            from pathlib import Path
+
+            from .. import files
+            from ..output import compare_plot
+            from ..output.cardrender import require_matplotlib
+
+            kind = Path(plot).suffix.lower().lstrip(".")
+            if kind not in compare_plot.FORMATS:
+                raise UsageProblem(f"--plot {plot}: expected a .png, .pdf or .svg file")
+            require_matplotlib("compare plots")
+            files.check_writable(plot, force=force, flag="--plot")
         first, out = load(profiles[0], overrides, units)
         system = out.system
         ranges = parse_ranges(range_, system, first.table.ranges)
@@ -79,6 +102,10 @@ def register(app, profile_app) -> None:
         if target is not None:
             hits, targets_text = _hits(loads, ranges, target, out, corrections), [target]
         tab, doc = compare_view.view(loads, out, wind_label, targets_text, hits)
+        if plot is not None:
+            files.write_atomic(plot, lambda fh: compare_plot.draw(doc, out, fh, kind), force=force, flag="--plot")
+            doc["plot"] = plot
+            note(f"wrote {plot}")
         emit([tab], fmt, doc, columns)
 
 
