@@ -17,6 +17,7 @@ from .common import (
     load,
     note,
     parse_ranges,
+    progress,
     with_correction_options,
     with_shot_options,
 )
@@ -295,9 +296,10 @@ def register(app, profile_app) -> None:
         )
         errors, group = errors_from(raw, prof, out, distances[0], group_shots, wind_zones_correlated)
         try:
-            result = W.compute(
-                prof, distances, errors, targets, seed, width=width, max_shots=max_shots, group=group, **corrections
-            )
+            with progress("computing the WEZ"):
+                result = W.compute(
+                    prof, distances, errors, targets, seed, width=width, max_shots=max_shots, group=group, **corrections
+                )
         except InputError as exc:
             key, _, why = str(exc).partition(": ")
             raise UsageProblem(f"{_CHECK_FLAGS.get(key, '--' + key)}: {why}") from None
