@@ -200,3 +200,17 @@ def test_without_a_covariance_the_fits_standard_errors_give_the_sds(tmp_path):
     assert rp.errors.uncertainty.bc == pytest.approx(0.021 / 1.05)
     assert rp.errors.correlation == pytest.approx(-0.5)
     assert rp.errors.sources["mv"] == "[truing.standard_errors]"
+
+
+def test_only_the_precision_from_the_command_line_is_the_erf_product_within_the_stated_interval(coning_json):
+    doc = coning_json(
+        "wez", "--range", "500,900", "--only", "precision", "--precision-sd", "0.6moa", "--target", "10x16in",
+        "--interval", "1%",
+    )  # fmt: skip
+    u = doc["uncertainty"]
+    assert u["precision_source"] == "--precision-sd" and u["mv_sd_fps"] == 0 and u["zero_sd_moa"] == 0
+    for r in doc["rows"]:
+        s = r["range_yd"] * YARD * math.tan(u["precision_sd_moa"] * MOA)
+        exact = erf(10 * INCH / (2 * math.sqrt(2) * s)) * erf(16 * INCH / (2 * math.sqrt(2) * s))
+        assert r["hit_probability_low"] <= exact <= r["hit_probability_high"]
+        assert r["budget"]["precision"] == 1.0

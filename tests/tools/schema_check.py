@@ -182,6 +182,7 @@ def samples(scratch: Path) -> list[list[str]]:
             ["compare", "paper-308-168", "6.5cm-140-eldm", "--range", "600", "--target", "18x30in", *u],
             ["reticle", "--reticle", "moa-hash", "--magnification", "5", "--range", "500", *u],
             ["wez", "--range", "500", "--max-shots", "500", "--plot", str(scratch / f"wez-{units}.svg"), "--force", *u],
+            ["wez", "--range", "800", "--only", "precision,mv", "--precision-sd", "0.2moa", "--max-shots", "500", *u],
             ["wez", str(scratch / "trued.toml"), "--range", "600", "--max-shots", "1000", "--bc-sd", "1%", *u],
             # the optional columns of tables and cards (docs/cards.md)
             [

@@ -109,8 +109,31 @@ def parse_any_target(text: str, system: str):
     return parse_target(t, system)
 
 
-def errors_from(raw: dict, prof, out, distance: float, group_shots: int, correlated: bool):
-    """The flags (None = not given) -> ``wez.Errors`` (SI), each SD's source named; and the group."""
+ONLY = {  # --only's names (the JSON's) -> the sources
+    "mv": "mv",
+    "drag": "bc",
+    "wind_speed": "wind",
+    "wind_direction": "wind_dir",
+    "range": "range",
+    "precision": "aim",
+    "cant": "cant",
+    "zero": "zero",
+}
+
+
+def parse_only(text: Optional[str]) -> Optional[set]:
+    if text is None:
+        return None
+    names = [t.strip().replace("-", "_") for t in text.split(",") if t.strip()]
+    bad = [n for n in names if n not in ONLY]
+    if not names or bad:
+        raise UsageProblem(f"--only: expected a list of {', '.join(ONLY)}, got {text!r}")
+    return {ONLY[n] for n in names}
+
+
+def errors_from(raw: dict, prof, out, distance: float, group_shots: int, correlated: bool, only: Optional[set] = None):
+    """The flags (None = not given) -> ``wez.Errors`` (SI), each SD's source named; and the group (None when
+    the precision is given as an SD). ``only``: the sources kept (``parse_only``), the others zero."""
     from .. import units as U
     from .. import wez as W
     from .stats import _quantity, _uncertainty
@@ -152,9 +175,22 @@ def errors_from(raw: dict, prof, out, distance: float, group_shots: int, correla
     except InputError as exc:
         raise UsageProblem(f"--group-shots: {str(exc).partition(': ')[2]}") from None
     cant = _quantity(given["cant_sd"], "angle", "deg", "--cant-sd")
+    group = (es, group_shots)
+    if raw.get("precision_sd") is not None:
+        precision = _angle(raw["precision_sd"], prof, out, "--precision-sd")
+        sources["aim"], group = "--precision-sd", None
     zero = _angle(given["zero_sd"], prof, out, "--zero-sd") if given["zero_sd"] else precision / math.sqrt(5)
     if raw["zero_sd"] is None:
         sources["zero"] = "default (precision SD / sqrt 5)"
+    truing_mv, truing_drag = raw["mv_sd"] is None, raw["bc_sd"] is None
+    if only is not None:
+        values = dict(mv=mv, bc=bc, wind=wind, wind_dir=wdir, range=rng, aim=precision, cant=cant, zero=zero)
+        for s in values:
+            if s not in only:
+                values[s], sources[s] = 0.0, "--only"
+        mv, bc, wind, wdir, rng = (values[s] for s in ("mv", "bc", "wind", "wind_dir", "range"))
+        precision, cant, zero = values["aim"], values["cant"], values["zero"]
+        truing_mv, truing_drag = truing_mv and "mv" in only, truing_drag and "bc" in only
     mc = M.Uncertainty(
         muzzle_velocity=mv, bc=bc, wind_speed=wind, wind_direction=wdir, range=rng, aim=precision, correlated=correlated
     )
@@ -164,10 +200,10 @@ def errors_from(raw: dict, prof, out, distance: float, group_shots: int, correla
             cant=cant,
             zero=zero,
             sources=sources,
-            truing_mv=raw["mv_sd"] is None,
-            truing_drag=raw["bc_sd"] is None,
+            truing_mv=truing_mv,
+            truing_drag=truing_drag,
         ),
-        (es, group_shots),
+        group,
     )
 
 
@@ -213,6 +249,25 @@ def register(app, profile_app) -> None:
         group_shots: Annotated[
             int, typer.Option("--group-shots", help="Shots in a --precision group: 3, 5 or 10.", rich_help_panel=PANEL)
         ] = 5,
+        precision_sd: Annotated[
+            Optional[str],
+            typer.Option(
+                "--precision-sd",
+                help="The precision as an SD per axis (0.15moa) instead of a group size.",
+                rich_help_panel=PANEL,
+                show_default=False,
+            ),
+        ] = None,
+        only: Annotated[
+            Optional[str],
+            typer.Option(
+                "--only",
+                help="Keep only these sources, the others zero: a list of mv, drag, wind-speed, wind-direction, "
+                "range, precision, cant, zero.",
+                rich_help_panel=PANEL,
+                show_default=False,
+            ),
+        ] = None,
         cant_sd: sd("cant_sd") = None,
         zero_sd: sd("zero_sd") = None,
         interval: Annotated[
@@ -293,8 +348,9 @@ def register(app, profile_app) -> None:
             precision=precision,
             cant_sd=cant_sd,
             zero_sd=zero_sd,
+            precision_sd=precision_sd,
         )
-        errors, group = errors_from(raw, prof, out, distances[0], group_shots, wind_zones_correlated)
+        errors, group = errors_from(raw, prof, out, distances[0], group_shots, wind_zones_correlated, parse_only(only))
         try:
             with progress("computing the WEZ"):
                 result = W.compute(
