@@ -168,9 +168,13 @@ def view(result, prof, out, raw_targets: list[str]):
     for ti, t in enumerate(result.targets):
         d = targets_doc[ti]
 
-        def at(level, d=d):
+        def at(level, d=d, ti=ti):
             x = d[out.key("range", f"below_{level}")]
-            return "not within these ranges" if x is None else f"{x:.0f} {r_unit}"
+            if x is None:
+                return "not within these ranges"
+            if result.ranges[0][1][ti].probability < level / 100:
+                return f"the first range given ({x:.0f} {r_unit}) on"
+            return f"{x:.0f} {r_unit}"
 
         target_lines.append(
             f"{target_text(t, out)}: hit probability below 90 % from {at(90)}, below 50 % from {at(50)}"
