@@ -213,14 +213,17 @@ def condition_lines(rt, out: Out) -> list[str]:
     return lines
 
 
-def dynamic_warning(rows, out: Out) -> str:
+def dynamic_warning(rows, out: Out, brief: bool = False) -> str:
     """The warning of a flight that linear theory finds dynamically unstable somewhere (MEB ch. 10), from
-    ``solution.dynamic_along``'s rows; "" when it is stable all along (or cannot be told)."""
+    ``solution.dynamic_along``'s rows; "" when it is stable all along (or cannot be told). ``brief``: one
+    line for an answer that must fit a screen (-v/--verbose gives the whole)."""
     bad = [r for r in rows if not r.stable]
     if not bad:
         return ""
     first, last = bad[0], rows[-1]
     where = "the muzzle" if first.range == 0 else f"{out('range', first.range):.0f} {out.unit('range')}"
+    if brief:
+        return f"WARNING dynamically unstable from {where} (Sd {first.sd:.3f}, linear theory)"
     return (
         f"WARNING dynamically unstable from {where} "
         f"(Sd {first.sd:.3f}, Sg {first.sg:.2f}; stable needs 1/Sg < Sd (2 - Sd)): by linear theory the "
@@ -644,7 +647,7 @@ def stability(st, row, profile, out: Out, along=None, verbose: bool = True) -> t
     else:
         items.append(("Sd (dynamic stability)", "-", "", "needs [bullet.aero] cmq_cmad and cmpa"))
     foot = drag_notes(profile, None if row is None else row.mach)
-    warning = dynamic_warning(along or (), out)
+    warning = dynamic_warning(along or (), out, brief=not verbose)
     if warning:
         foot.append(warning)
     elif along:
@@ -1249,7 +1252,7 @@ def drift(
         foot = [
             "positive = right; from the bore line (a table references it to the zero)",
             *([dr.drag_note] if dr.drag_note else []),
-            *([warning] if warning else []),
+            *([dynamic_warning(dynamic, out, brief=True)] if warning else []),
             "-v/--verbose: each method explained, the ScF fit, the firing-point intermediates",
         ]
     tabs = [
