@@ -128,7 +128,8 @@ def test_bad_requests_are_answered_and_the_stream_goes_on():
     assert "line 1" in answers[0]["error"]["message"]
     assert "range 9000 yd is not reached" in by_id["h"]["error"]["message"]
     assert set(by_id["i"]) >= {"rows", "zero"}
-    assert set(by_id["c"]) == {"id", "error", "exit"} | ({"schema", "schema_version"} & set(by_id["c"]))
+    assert set(by_id["c"]) == {"id", "error", "exit", "line"} | ({"schema", "schema_version"} & set(by_id["c"]))
+    assert by_id["c"]["line"] == 5 and answers[0]["line"] == 1
 
 
 def test_the_error_message_is_the_line_the_command_prints_alone():
@@ -190,5 +191,6 @@ def test_the_stream_through_a_real_process(coning):
         "id": "y",
         "error": {"code": "usage", "message": out[1]["error"]["message"]},
         "exit": 2,
+        "line": 2,
     }
     assert "--wind" in out[1]["error"]["message"]

@@ -228,9 +228,15 @@ def test_format_follows_the_extension_and_must_agree_with_the_flag(coning, tmp_p
     txt = tmp_path / "card.md.txt"
     p = coning("card", "--out", txt, "--format", "html")  # a .txt of HTML: refused, nothing written
     assert p.returncode == 2 and "the extension says text" in p.stderr and not txt.exists()
-    other = tmp_path / "card.print"  # an extension coning does not know: the flag decides
-    assert coning("card", "--out", other, "--format", "html").returncode == 0
-    assert other.read_text().startswith("<!DOCTYPE html>")
+    for flags in ([], ["--format", "html"]):  # an extension coning does not know: refused, the formats listed
+        other = tmp_path / "card.xyz"
+        p = coning("card", "--out", other, *flags)
+        assert p.returncode == 2 and not other.exists(), p.stderr
+        assert p.stderr.count("\n") == 1 and ".xyz is not a file format" in p.stderr
+        assert "html (.html, .htm)" in p.stderr and "pdf (.pdf)" in p.stderr
+    bare = tmp_path / "card"  # no extension: the flag decides
+    assert coning("card", "--out", bare, "--format", "html").returncode == 0
+    assert bare.read_text().startswith("<!DOCTYPE html>")
 
 
 def test_out_never_overwrites_without_force(coning, tmp_path):

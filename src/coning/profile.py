@@ -995,7 +995,11 @@ def _drag_csv(r: _Reader, name, source: str) -> tuple[tuple[float, ...], tuple[f
     else:
         where = Path(name) if Path(name).is_absolute() else Path(source).parent / name
     try:
-        text = where.read_text(encoding="utf-8")
+        size = where.stat().st_size if where.is_file() else 0
+        if size > MAX_FILE_BYTES:
+            r.problem(key, too_large(repr(str(where)), size, "a drag table"))
+            return None
+        text = where.read_text(encoding="utf-8-sig")  # a byte-order mark (spreadsheets write one) is skipped
     except (OSError, UnicodeDecodeError) as exc:
         r.problem(key, f"cannot read {str(where)!r}: {exc.__class__.__name__}: {exc}")
         return None
@@ -1047,11 +1051,21 @@ def _bc_bands(r: _Reader, raw) -> tuple[tuple[float, float], ...] | None:
         r.problem(key, f"expected {form}")
         return None
     out = []
+    open_bottom = None  # the band that leaves out `above`: it starts at 0 (the lowest band)
     for k, band in enumerate(raw):
         where = f"{key}[{k}]"
         if not isinstance(band, dict) or set(band) - {"bc", "above"} or "bc" not in band:
             r.problem(where, f'expected {{ bc = 0.505, above = "2800 ft/s" }}, got {band!r}')
             return None
+        if "above" not in band:
+            if open_bottom is not None:
+                r.problem(
+                    where + ".above",
+                    f"missing: {key}[{open_bottom}] leaves out `above` too, and only the lowest band may "
+                    '(it starts at 0); give each other band the velocity it starts at, e.g. above = "1800 ft/s"',
+                )
+                return None
+            open_bottom = k
         value = r.number(band, "bc", where + ".")
         above = r.quantity(band, "above", where + ".", "velocity", sign="non-negative", default=0.0)
         if value is None or above is None:
@@ -1059,12 +1073,15 @@ def _bc_bands(r: _Reader, raw) -> tuple[tuple[float, float], ...] | None:
         bc = r.bounded("bullet.bc", bc_si(value), band["bc"])
         if bc is None:
             return None
-        out.append((above, bc))
+        out.append((above, bc, k))
     out.sort()
-    if any(b[0] == a[0] for a, b in zip(out, out[1:])):
-        r.problem(key, "two bands start at the same velocity")
-        return None
-    return tuple(out)
+    for a, b in zip(out, out[1:]):
+        if b[0] == a[0]:
+            r.problem(
+                key, f"{key}[{a[2]}] and {key}[{b[2]}] both start at the same velocity ({raw[b[2]].get('above', 0)!r})"
+            )
+            return None
+    return tuple((v, bc) for v, bc, _ in out)
 
 
 def _powder_model(r: _Reader, rf: dict, mv: float | None) -> Powder | None:
@@ -1513,6 +1530,9 @@ def _read_file(path: Path, shown: str) -> str:
     if special:  # a pipe or a device: reading it could wait for ever
         raise ProfileError([f"{shown}: not a regular file (a pipe or a device); give a profile .toml file"])
     try:
+        size = path.stat().st_size if path.is_file() else 0
+        if size > MAX_FILE_BYTES:
+            raise ProfileError([too_large(shown, size, "a profile")])
         data = path.read_bytes()
     except FileNotFoundError:
         raise ProfileError([f"{shown}: no such file"]) from None
@@ -1523,6 +1543,8 @@ def _read_file(path: Path, shown: str) -> str:
     except OSError as exc:
         reason = "the name is too long" if exc.errno == errno.ENAMETOOLONG else (exc.strerror or "cannot read it")
         raise ProfileError([f"{shown}: cannot read it ({reason})"]) from None
+    if len(data) > MAX_FILE_BYTES:
+        raise ProfileError([too_large(shown, len(data), "a profile")])
     if data.startswith(b"\xef\xbb\xbf"):  # a UTF-8 byte-order mark (some Windows editors write one)
         data = data[3:]
     try:
@@ -1576,11 +1598,43 @@ def read_text(ref: str | None) -> tuple[str, str]:
     )
 
 
+MAX_FILE_BYTES = 1 << 20  # a profile, drag table or observations file: a few kB in practice
+MAX_NESTING = 16  # tables and arrays within each other in a profile: [truing.covariance] matrix is 4 deep
+
+
+def too_large(shown: str, size: int, what: str) -> str:
+    return f"{shown}: too large ({size / (1 << 20):.1f} MiB); {what} is at most {MAX_FILE_BYTES >> 20} MiB"
+
+
 def decode(source: str, text: str) -> dict:
+    """A profile's TOML text -> its tables; invalid, too large or too deeply nested TOML is one problem."""
+    if len(text) > MAX_FILE_BYTES:
+        raise ProfileError([too_large(source, len(text.encode("utf-8", "replace")), "a profile")])
     try:
-        return tomllib.loads(text)
+        data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise ProfileError([f"{source}: invalid TOML: {exc}"]) from None
+    except RecursionError:
+        raise ProfileError([f"{source}: arrays or tables nested too deeply (at most {MAX_NESTING} levels)"]) from None
+    where = _too_deep(data)
+    if where is not None:
+        raise ProfileError([f"{source}: {where}: nested more than {MAX_NESTING} levels deep"])
+    return data
+
+
+def _too_deep(data: dict) -> str | None:
+    """The dotted key of the first value nested deeper than ``MAX_NESTING``, else None (no recursion)."""
+    stack = [(data, "", 1)]
+    while stack:
+        node, key, depth = stack.pop()
+        if depth > MAX_NESTING:
+            return key or "(top)"
+        items = node.items() if isinstance(node, dict) else enumerate(node)
+        for k, v in items:
+            if isinstance(v, (dict, list)):
+                child = f"{key}[{k}]" if isinstance(k, int) else (f"{key}.{k}" if key else k)
+                stack.append((v, child, depth + 1))
+    return None
 
 
 def load(

@@ -1021,28 +1021,48 @@ def parse_observations(
             )
         velocity = value_key == "velocity" or _is_velocity(given.unit)
         sigma_text = row.get("sigma", "")
+        sigma = _sigma_given(sigma_text, given.unit, where) if sigma_text else None
         if velocity:
             try:
                 v = U.parse(given.text(), "velocity")
-                sd = U.parse(sigma_text, "velocity", default_unit=given.unit) if sigma_text else None
             except U.UnitError as exc:
-                raise InputError(f"{where}: {exc}") from None
+                raise InputError(f"{where}: {value_key}: {exc}") from None
+            try:
+                sd = U.parse(sigma.text(), "velocity") if sigma is not None else None
+            except U.UnitError as exc:
+                raise InputError(f"{where}: sigma: {exc} (a chronograph row's sigma is a velocity)") from None
+            if sd is not None and not sd > 0:
+                raise InputError(f"{where}: sigma must be positive, got {sigma_text!r}")
             chronos.append(Chrono(rng, v, sd, given.text(), row.get("range", "")))
             continue
         try:
             angle = come_up_angle(given, rng, click)
-            sd = None
-            if sigma_text:
-                sg = read_given(sigma_text) if _has_unit(sigma_text) else Given(float(sigma_text), given.unit)
-                sd = come_up_angle(sg, rng, click)
-        except (InputError, ValueError) as exc:
-            raise InputError(f"{where}: {exc}") from None
+        except InputError as exc:
+            raise InputError(f"{where}: {value_key}: {exc}") from None
+        sd = None
+        if sigma is not None:
+            try:
+                sd = come_up_angle(sigma, rng, click)
+            except InputError as exc:
+                raise InputError(f"{where}: sigma: {exc}") from None
         if sd is not None and not sd > 0:
-            raise InputError(f"{where}: sigma must be positive")
+            raise InputError(f"{where}: sigma must be positive, got {sigma_text!r}")
         ups.append(ComeUp(rng, angle, sd, given.text(), row.get("range", "")))
     if not ups and not chronos:
         raise InputError(f"{source}: no observations (expected rows range,come_up,unit,sigma)")
     return ups, chronos
+
+
+def _sigma_given(text: str, unit: str, where: str) -> Given:
+    """A row's sigma: a finite number in the row's unit, or a value with its own unit (``0.1mil``)."""
+    m = _VALUE.match(text)
+    number = float(m.group(1)) if m else math.nan
+    if not m or not math.isfinite(number):
+        raise InputError(
+            f"{where}: sigma: expected a positive finite number (in the row's unit, {unit}) or a value with its "
+            f"unit such as 0.1mil, got {text!r}"
+        )
+    return Given(number, m.group(2).strip().lower() or unit)
 
 
 def _has_unit(text: str) -> bool:

@@ -80,6 +80,30 @@ PREPARED = [  # profiles the samples read, made by coning itself (docs/condition
 ]
 
 
+BANDS_PROFILE = MINIMAL_PROFILE.replace(
+    'bc = 0.223\ndrag_model = "G7"',
+    'drag_model = "G1"\nbc_bands = [{ bc = 0.462, above = "2600 ft/s" }, { bc = 0.447, above = "1800 ft/s" }, { bc = 0.424 }]',
+).replace('name = "minimal"', 'name = "bands"')
+CUSTOM_PROFILE = (
+    MINIMAL_PROFILE.replace('bc = 0.223\ndrag_model = "G7"', 'drag_model = "custom"').replace(
+        'name = "minimal"', 'name = "custom"'
+    )
+    + '[bullet.drag_table]\nfile = "cd.csv"\n'
+)
+# CD against Mach of a boat-tail match bullet (the shape of the G7 function, scaled), with a byte-order mark
+CUSTOM_DRAG = "\ufeffmach,cd\n" + "".join(
+    f"{m},{c}\n"
+    for m, c in zip(
+        (0.0, 0.5, 0.8, 0.9, 0.95, 1.0, 1.05, 1.1, 1.2, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0),
+        (0.12, 0.12, 0.125, 0.14, 0.17, 0.36, 0.40, 0.40, 0.39, 0.35, 0.30, 0.27, 0.24, 0.20, 0.18),
+    )
+)
+SWEEP_PREPARED = [  # an imported a7p: the a7p written by coning from a bundled profile, read back
+    ["profile", "export", "6.5cm-140-eldm", "--out", "{scratch}/device.a7p"],
+    ["profile", "import", "{scratch}/device.a7p", "device", "--out", "{scratch}/device.toml"],
+]
+
+
 def prepare(scratch: Path) -> None:
     """The files the samples read, in ``scratch``; and no user profile shadows a bundled one."""
     import contextlib
@@ -89,7 +113,10 @@ def prepare(scratch: Path) -> None:
 
     os.environ["XDG_CONFIG_HOME"] = str(scratch / "config")
     (scratch / "minimal.toml").write_text(MINIMAL_PROFILE, encoding="utf-8")
-    for args in PREPARED:
+    (scratch / "bands.toml").write_text(BANDS_PROFILE, encoding="utf-8")
+    (scratch / "custom.toml").write_text(CUSTOM_PROFILE, encoding="utf-8")
+    (scratch / "cd.csv").write_text(CUSTOM_DRAG, encoding="utf-8")
+    for args in PREPARED + SWEEP_PREPARED:
         out = io.StringIO()
         with contextlib.redirect_stdout(out), contextlib.redirect_stderr(out):
             code = cli.main([a.format(scratch=scratch) for a in args])
@@ -291,6 +318,60 @@ def samples(scratch: Path) -> list[list[str]]:
         ["bullets", "search", "no such bullet anywhere"],
     ]
     return runs
+
+
+def sweep_profiles(scratch: Path) -> list[str]:
+    """Every profile family of the sweep: the bundled ones, no aerodynamic data, BC bands, a custom drag table,
+    a [zero] section with powder temperature, a trued profile and an imported a7p."""
+    from coning import profile as P
+
+    return [*P.bundled_names()] + [
+        str(scratch / f"{n}.toml") for n in ("minimal", "bands", "custom", "cond", "trued", "device")
+    ]
+
+
+CONDITIONS = ["--latitude", "45", "--azimuth", "90", "--cant", "2", "--look-angle", "5"]
+ZONES = ["--wind-zone", "300yd:15mph@3oclock", "--wind-zone", "700yd:5mph@10oclock"]
+
+
+def observed_at(prof: str, units: str, at: str, factor: float = 1.03) -> str:
+    """A come-up 3 % above the profile's predicted one at ``at``: what a truing sample observes."""
+    from coning.cli import batch
+
+    doc, code, _ = batch.run(["table", prof, "--range", at, "--units", units])
+    if code:
+        raise SystemExit(f"`coning table {prof} --range {at}` failed: {doc.get('error')}")
+    return f"{doc['rows'][-1]['elevation_mil'] * factor:.2f}mil"
+
+
+def sweep(scratch: Path, prof: str, units: str) -> list[list[str]]:
+    """The sweep's command lines for one profile in one unit system (tests/test_schema_sweep.py runs every
+    profile of ``sweep_profiles`` in both): every command with JSON, plain and with the option families
+    (conditions: Coriolis, cant, look angle; wind zones; --sigma; truing by the profile)."""
+    u = ["--units", units]
+    at = "600yd" if units == "imperial" else "550m"
+    seen = observed_at(prof, units, at)
+    return [
+        ["table", prof, *u],
+        ["table", prof, "--range", "0:1000:250", *CONDITIONS, *u],
+        ["table", prof, "--range", "100,500,900", "--wind", "10", "--wind-from", "3oclock", *ZONES, *u],
+        ["jump", prof, "--wind", "10", *u],
+        ["jump", prof, "--wind", "8", "--wind-from", "3oclock", *CONDITIONS, *u],
+        ["drift", prof, *u],
+        ["drift", prof, "--range", "300,800", *CONDITIONS, *ZONES, *u],
+        ["stability", prof, *u],
+        ["stability", prof, "--at", at, *CONDITIONS, *u],
+        ["twist", prof, *u],
+        ["card", prof, "--size", "index", *u],
+        ["card", prof, "--winds", "5,10", *CONDITIONS, *ZONES, *u],
+        ["pbr", prof, "--vital", "8in", *u],
+        ["profile", "show", prof, *u],
+        ["profile", "show", prof, *CONDITIONS, *ZONES, *u],
+        ["true", "mv", prof, "--at", at, "--observed", seen, *u],
+        ["true", "mv", prof, "--at", at, "--observed", seen, "--sigma", "0.1mil", *CONDITIONS, *u],
+        ["true", "sight", prof, "--dialed", "10mil", "--moved", "35.28in", "--at", "100yd", *u],
+        ["montecarlo", prof, "--range", at, "--shots", "50", "--seed", "1", "--no-sources", *u],
+    ]
 
 
 BAD_REQUESTS = ['{"id": 1, "args": ["table", "--range", "x"]}', "not json"]

@@ -101,6 +101,7 @@ def command_of(typer_app: typer.Typer):
     if key not in _COMMANDS:
         cmd = typer.main.get_command(typer_app)
         _quiet_everywhere(cmd)
+        _once_everywhere(cmd)
         _COMMANDS[key] = cmd
     return _COMMANDS[key]
 
@@ -236,6 +237,50 @@ def _quiet_everywhere(group) -> None:
                     help=QUIET_HELP,
                 )
             )
+
+
+REPEATABLE = ("quiet", "help")  # flags that say the same thing however often they are given
+
+
+def _once_everywhere(group) -> None:
+    """A single-valued option given twice is a usage error naming it (click would let the last one win
+    silently: ``--range 100 --range 300``, ``--jump --no-jump``); options declared ``multiple`` (``--at``,
+    ``--set``, ``--wind-zone``) repeat as documented."""
+    for sub in getattr(group, "commands", {}).values():
+        if getattr(sub, "commands", None):
+            _once_everywhere(sub)
+        elif not getattr(sub, "_once", False):
+            sub.parse_args = _checked_parse(sub, sub.parse_args)
+            sub._once = True
+
+
+def _checked_parse(cmd, parse_args):
+    def checked(ctx, args):
+        if not ctx.resilient_parsing:
+            _refuse_repeats(cmd, ctx, args)
+        return parse_args(ctx, args)
+
+    return checked
+
+
+def _refuse_repeats(cmd, ctx, args: list[str]) -> None:
+    try:  # the parser alone, as the command parses (no callback runs): the order lists each occurrence
+        _, _, order = cmd.make_parser(ctx).parse_args(args=list(args))
+    except Exception:  # a usage error: the real parse reports it  # noqa: BLE001
+        return
+    seen: set[str] = set()
+    for param in order:
+        if (
+            getattr(param, "param_type_name", None) != "option"  # typer's options are its own click's
+            or getattr(param, "multiple", False)
+            or getattr(param, "count", False)
+            or param.name in REPEATABLE
+        ):
+            continue
+        if param.name in seen:
+            names = "/".join(param.opts + param.secondary_opts)
+            ctx.fail(f"{names} is given more than once; it takes one value (give it once)")
+        seen.add(param.name)
 
 
 def _not_reached(exc) -> str:

@@ -17,6 +17,7 @@ from typing import Annotated, Any
 
 import typer
 
+from ..errors import IOFailure
 from .common import command_words, quiet, takes_json
 
 BAD_REQUEST = "bad_request"
@@ -42,44 +43,153 @@ def register(app, profile_app) -> None:
 
         Each input line is {"id": ANY, "args": ["table", "m118lr-175", "--range", "1000"]}, the command line a
         user would type; each output line is the document that command prints with --format json, plus "id",
-        or {"id": ..., "error": {"code": ..., "message": ...}, "exit": N}. Exit status: 0 if every request
-        succeeded, otherwise the highest exit status of a request.
+        or {"id": ..., "error": {"code": ..., "message": ...}, "exit": N, "line": L}; a bad line is answered and
+        the stream goes on. Exit status: 0 if every request succeeded, 2 if any was refused, 1 on an I/O failure.
 
         Example: coning batch < requests.jsonl > answers.jsonl
         """
         worst = 0
         forward_notes = not quiet()
-        for number, line in enumerate(sys.stdin, start=1):
-            if not line.strip():
-                continue
-            doc, exit_code, notes = run_line(line, number)
-            if notes and forward_notes:
-                sys.stderr.write(notes)
-            sys.stdout.write(json.dumps(doc, ensure_ascii=False, allow_nan=False) + "\n")
-            sys.stdout.flush()
-            worst = max(worst, exit_code)
-            if exit_code == INTERRUPTED or (exit_code and not keep_going):
-                break
+        try:
+            for number, line in _lines(sys.stdin):
+                if isinstance(line, tuple):  # a line that cannot be a request: answered, the stream goes on
+                    doc, exit_code, notes = _error(None, BAD_REQUEST, f"line {number}: {line[0]}", 2, number), 2, ""
+                elif not line.strip():
+                    continue
+                else:
+                    doc, exit_code, notes = run_line(line, number)
+                if notes and forward_notes:
+                    sys.stderr.write(notes)
+                sys.stdout.write(_dumps(doc, number) + "\n")
+                sys.stdout.flush()
+                worst = max(worst, exit_code)
+                if exit_code == INTERRUPTED or (exit_code and not keep_going):
+                    break
+        except BrokenPipeError:  # the reader went away (`coning batch | head -1`): quietly, as documented
+            from . import _silence_stdout
+
+            _silence_stdout()
+            raise typer.Exit(0) from None
         if worst:
             raise typer.Exit(worst)
 
 
+MAX_LINE = 1 << 20  # bytes in one request line; a command line is a few hundred
+MAX_DEPTH = 32  # nesting of an id; JSON nested deeper is refused before it is parsed
+
+
+def _lines(stream):
+    """(line number, text) of each line of standard input, read as UTF-8 bytes so that one bad line is
+    answered on its own: (number, (problem,)) for a line that is not UTF-8 or is longer than ``MAX_LINE``."""
+    if stream is None:
+        raise IOFailure("cannot read standard input: it is closed")
+    raw = getattr(stream, "buffer", None)
+
+    def read() -> bytes:
+        try:
+            if raw is None:  # a text stream (in-process tests)
+                return stream.readline(MAX_LINE + 1).encode("utf-8", "surrogatepass")
+            return raw.readline(MAX_LINE + 1)
+        except (OSError, ValueError) as exc:  # closed or failing (EIO); ValueError: a closed file object
+            raise IOFailure(f"cannot read standard input: {getattr(exc, 'strerror', None) or exc}") from None
+
+    number = 0
+    while True:
+        number += 1
+        chunk = read()
+        if not chunk:
+            return
+        if len(chunk) > MAX_LINE and not chunk.endswith(b"\n"):
+            while True:  # skip the rest of the line without holding it
+                more = read()
+                if not more or more.endswith(b"\n"):
+                    break
+            yield number, (f"longer than {MAX_LINE // 1024} KiB; a request is one command line",)
+            continue
+        try:
+            yield number, chunk.decode("utf-8")
+        except UnicodeDecodeError as exc:
+            yield number, (f"not UTF-8 (byte {exc.start + 1} of the line)",)
+
+
+def _dumps(doc: dict, number: int) -> str:
+    try:
+        return json.dumps(doc, ensure_ascii=False, allow_nan=False)
+    except (ValueError, TypeError, RecursionError):  # never: ids are checked; a bug is still answered
+        return json.dumps(_error(None, INTERNAL, f"line {number}: the answer is not JSON", 1, number))
+
+
+def _nesting(line: str) -> int:
+    """How deep brackets nest in ``line`` outside strings (a cheap scan, before json.loads recurses)."""
+    depth = most = 0
+    in_string = escaped = False
+    for ch in line:
+        if in_string:
+            if escaped:
+                escaped = False
+            elif ch == "\\":
+                escaped = True
+            elif ch == '"':
+                in_string = False
+        elif ch == '"':
+            in_string = True
+        elif ch in "[{":
+            depth += 1
+            most = max(most, depth)
+        elif ch in "]}":
+            depth -= 1
+    return most
+
+
+def _constant(name: str):
+    raise ValueError(f"{name} is not a JSON number")
+
+
+def _finite(text: str) -> float:
+    value = float(text)
+    if value in (float("inf"), float("-inf")):
+        raise ValueError(f"{text[:20]} is beyond a double's range")
+    return value
+
+
 def run_line(line: str, number: int = 1) -> tuple[dict, int, str]:
     """One request line -> (output document, exit status, notes the command wrote to stderr)."""
+    if len(line) > MAX_LINE:
+        return _error(None, BAD_REQUEST, f"line {number}: longer than {MAX_LINE // 1024} KiB", 2, number), 2, ""
+    if _nesting(line) > MAX_DEPTH:
+        return (
+            _error(
+                None, BAD_REQUEST, f"line {number}: nested more than {MAX_DEPTH} deep; a request is flat", 2, number
+            ),
+            2,
+            "",
+        )
     try:
-        request = json.loads(line)
-    except ValueError as exc:
-        return _error(None, BAD_REQUEST, f"line {number}: not JSON ({exc})", 2), 2, ""
+        request = json.loads(line, parse_constant=_constant, parse_float=_finite)
+    except (ValueError, RecursionError) as exc:
+        return _error(None, BAD_REQUEST, f"line {number}: not JSON ({exc})", 2, number), 2, ""
     if not isinstance(request, dict):
         return (
-            _error(None, BAD_REQUEST, f'line {number}: expected an object such as {{"id": 1, "args": ["table"]}}', 2),
+            _error(
+                None,
+                BAD_REQUEST,
+                f'line {number}: expected an object such as {{"id": 1, "args": ["table"]}}',
+                2,
+                number,
+            ),
             2,
             "",
         )
     rid = request.get("id")
     unknown = sorted(set(request) - {"id", "args"})
     if unknown:
-        return _error(rid, BAD_REQUEST, f"line {number}: unknown key {unknown[0]!r} (expected id and args)", 2), 2, ""
+        return (
+            _error(
+                rid, BAD_REQUEST, f"line {number}: unknown key {unknown[0][:40]!r} (expected id and args)", 2, number
+            ),
+            2,
+            "",
+        )
     args = request.get("args")
     if not isinstance(args, list) or not args or not all(isinstance(a, str) for a in args):
         return (
@@ -89,11 +199,17 @@ def run_line(line: str, number: int = 1) -> tuple[dict, int, str]:
                 f"line {number}: args must be a non-empty list of strings, the command "
                 'line without "coning", such as ["table", "--range", "1000"]',
                 2,
+                number,
             ),
             2,
             "",
         )
-    return run(args, rid)
+    if any("\x00" in a for a in args):
+        return _error(rid, BAD_REQUEST, f"line {number}: an argument holds a NUL character", 2, number), 2, ""
+    doc, code, notes = run(args, rid)
+    if code and doc.get("schema") == "coning.error":
+        doc["line"] = number
+    return doc, code, notes
 
 
 def run(args: list[str], rid: Any = None) -> tuple[dict, int, str]:
@@ -119,8 +235,9 @@ def run(args: list[str], rid: Any = None) -> tuple[dict, int, str]:
         )
     forced = list(args)
     if named:
+        forced = _without_format(forced)
         at = forced.index("--") if "--" in forced else len(forced)
-        forced[at:at] = ["--format", "json"]  # the last --format given wins
+        forced[at:at] = ["--format", "json"]  # a --format in the request is replaced
     out, err = io.StringIO(), io.StringIO()
     context = contextvars.copy_context()  # the request's session stays in it
 
@@ -155,10 +272,29 @@ def run(args: list[str], rid: Any = None) -> tuple[dict, int, str]:
     return {"id": rid, **doc}, 0, err.getvalue()
 
 
-def _error(rid: Any, code: str, message: str, exit_code: int) -> dict:
+def _without_format(args: list[str]) -> list[str]:
+    """``args`` without its ``--format X`` / ``-f X`` / ``--format=X`` (before a ``--``)."""
+    out: list[str] = []
+    rest = iter(args)
+    for arg in rest:
+        if arg == "--":
+            out += [arg, *rest]
+            break
+        if arg in ("--format", "-f"):
+            next(rest, None)
+        elif not (arg.startswith("--format=") or (arg.startswith("-f") and not arg.startswith("--"))):
+            out.append(arg)
+    return out
+
+
+def _error(rid: Any, code: str, message: str, exit_code: int, line: int | None = None) -> dict:
+    """A failed request's answer; ``line`` is its line number in the batch's input."""
     from ..output.schemas import stamp
 
-    return {"id": rid, **stamp("error", {"error": {"code": code, "message": message}, "exit": exit_code})}
+    body: dict = {"error": {"code": code, "message": message}, "exit": exit_code}
+    if line is not None:
+        body["line"] = line
+    return {"id": rid, **stamp("error", body)}
 
 
 def _session_failure(context: contextvars.Context):

@@ -367,6 +367,16 @@ def output_units(system: str):
     return Out(system)
 
 
+def list_items(text: str, flag: str, example: str) -> list[str]:
+    """A comma list's items, stripped; an empty item (``100,,300``, a trailing comma) is refused."""
+    items = [t.strip() for t in text.split(",")]
+    if not any(items):
+        raise UsageProblem(f"{flag}: expected a comma list such as {example}, got {text!r}")
+    if not all(items):
+        raise UsageProblem(f"{flag}: an empty item in {text!r}; expected a comma list such as {example}")
+    return items
+
+
 def parse_ranges(text: Optional[str], system: str, default) -> tuple[float, ...]:
     """``START:STOP:STEP``, a comma list, or one range; bare numbers in yd (imperial) or m (metric)."""
     if text is None:
@@ -397,7 +407,7 @@ def parse_ranges(text: Optional[str], system: str, default) -> tuple[float, ...]
             from ..profile import range_list
 
             return range_list(start, stop, step)
-        return tuple(sorted({one(p) for p in text.split(",") if p.strip()}))
+        return tuple(sorted({one(p) for p in list_items(text, "--range", "100,300,600")}))
     except ProfileError as exc:
         raise UsageProblem(f"--range: {exc.problems[0]}") from None
 
@@ -469,12 +479,20 @@ EXTENSIONS = {
 }
 
 
-def check_extension(path: str, fmt: str, flag: str = "--out", fmt_flag: str = "--format") -> None:
-    """Refuse a file whose extension names another format than the one written (``x.png`` with PDF bytes);
-    an extension coning does not know (or none) is the user's choice."""
+def check_extension(
+    path: str, fmt: str, flag: str = "--out", fmt_flag: Optional[str] = "--format", formats=None
+) -> None:
+    """Refuse a file whose extension names another format than the one written (``x.png`` with PDF bytes)
+    or no format at all (``x.xyz``: the formats the flag writes, ``formats`` or ``fmt``, are listed); a
+    file without an extension is written in ``fmt``."""
     from pathlib import Path
 
-    said = EXTENSIONS.get(Path(path).suffix.lower())
+    suffix = Path(path).suffix.lower()
+    said = EXTENSIONS.get(suffix)
+    if suffix and said is None:
+        allowed = tuple(formats) if formats else (fmt,)
+        shown = ", ".join(f"{f} ({', '.join(e for e, g in EXTENSIONS.items() if g == f)})" for f in allowed)
+        raise UsageProblem(f"{flag} {path}: {suffix} is not a file format coning writes here; the formats: {shown}")
     if said is not None and said != fmt:
         raise UsageProblem(
             f"{flag} {path}: the extension says {said}, but {fmt_flag} is {fmt}; make them agree "

@@ -20,6 +20,7 @@ from .common import (
     check_choice,
     check_extension,
     document,
+    list_items,
     load,
     note,
     parse_ranges,
@@ -37,7 +38,7 @@ def parse_winds(text: Optional[str], system: str) -> tuple[float, ...]:
     from .. import units as U
     from ..output import card as C
 
-    items = list(C.DEFAULT_WINDS[system]) if text is None else [t.strip() for t in text.split(",") if t.strip()]
+    items = list(C.DEFAULT_WINDS[system]) if text is None else list_items(text, "--winds", "5,10,15")
     if not items:
         raise UsageProblem("--winds: expected wind speeds such as 5,10,15")
     units = U.System(system)
@@ -68,7 +69,7 @@ def _card_format(fmt: Optional[str], out: Optional[str]) -> str:
         fmt = said if said in FORMATS else "text"
     check_choice(fmt, FORMATS, "--format")
     if out:
-        check_extension(out, fmt)
+        check_extension(out, fmt, formats=FORMATS)
     if fmt in ("pdf", "png") and not out:
         raise UsageProblem(f"--format {fmt}: needs --out FILE.{fmt} (a picture is not written to the terminal)")
     return fmt

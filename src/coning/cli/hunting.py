@@ -17,6 +17,7 @@ from .common import (
     UsageProblem,
     check_choice,
     emit,
+    list_items,
     load,
     with_shot_options,
 )
@@ -80,7 +81,7 @@ def target_speeds(text: Optional[str], system: str, at_most: int) -> tuple[float
     """``3`` or ``3mph,6mph`` -> m/s; bare numbers in mph (imperial) or m/s (metric)."""
     if text is None:
         return ()
-    items = [t for t in (p.strip() for p in text.split(",")) if t]
+    items = list_items(text, "--target-speed", "3mph,6mph")
     if not items:
         raise UsageProblem(f"--target-speed: expected a speed such as 3mph, got {text!r}")
     if len(items) > at_most:

@@ -395,6 +395,7 @@ def register(app, profile_app) -> None:
 
         Example: coning true fit 6.5cm-140-eldm --observations range-day.csv --mv-sd 15 --bc-sd 3%
         """
+        from .. import profile as P
         from .. import truing as T
         from ..errors import InputError, IOFailure
         from ..output import truing_view as V
@@ -423,7 +424,10 @@ def register(app, profile_app) -> None:
         if observations is not None:
             path = Path(observations)
             try:
-                text = path.read_text(encoding="utf-8")
+                size = path.stat().st_size if path.is_file() else 0
+                if size > P.MAX_FILE_BYTES:
+                    raise UsageProblem(P.too_large(f"--observations {observations}", size, "an observations file"))
+                text = path.read_text(encoding="utf-8-sig")  # a byte-order mark (spreadsheets write one) is skipped
             except FileNotFoundError:
                 raise UsageProblem(f"--observations {observations}: no such file") from None
             except (OSError, UnicodeDecodeError) as exc:

@@ -161,9 +161,9 @@ def resolve_columns(tabs: list[Tabular], text: str | None) -> list[str] | None:
     (``mach``, ``velocity``)."""
     if text is None:
         return None
-    names = [n.strip() for n in text.split(",") if n.strip()]
+    names = [n.strip() for n in text.split(",")]
     known = column_names(tabs)
-    if not names:
+    if not all(names):
         raise InputError(f"expected a list of column names or 'all'; columns: {', '.join(known)}")
     if names == ["all"]:
         return known
