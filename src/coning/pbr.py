@@ -54,7 +54,18 @@ class PointBlank:
 
 
 def _level_still(profile: Profile) -> _traj.Shot:
-    return replace(_sol.shot(profile, wind=False), look_angle=0.0)
+    """The shot on a level sight line without wind, zeroed in its own conditions: the point-blank zero is the
+    zero to sight in at for this shot, so a profile's [zero] conditions and offsets (another day's zero) do
+    not apply to it (with them the trial zeros would not be where the path crosses the sight line)."""
+    return replace(
+        _sol.shot(profile, wind=False),
+        look_angle=0.0,
+        zero_air=None,
+        zero_velocity=None,
+        zero_look_angle=0.0,
+        zero_offset_up=0.0,
+        zero_offset_right=0.0,
+    )
 
 
 def _trial(shot: _traj.Shot, zero: float) -> tuple[float, bool]:

@@ -71,6 +71,12 @@ PREPARED = [  # profiles the samples read, made by coning itself (docs/condition
         "zero.temperature=30 degF",
         "--set",
         "zero.offset_up=1 in",
+        "--set",
+        "site.latitude=45 deg",
+        "--set",
+        "site.azimuth=90 deg",
+        "--set",
+        "bullet.max_spin=300000 rpm",
         "--out",
         "{scratch}/cond.toml",
     ],
@@ -80,14 +86,26 @@ PREPARED = [  # profiles the samples read, made by coning itself (docs/condition
 ]
 
 
-BANDS_PROFILE = MINIMAL_PROFILE.replace(
-    'bc = 0.223\ndrag_model = "G7"',
-    'drag_model = "G1"\nbc_bands = [{ bc = 0.462, above = "2600 ft/s" }, { bc = 0.447, above = "1800 ft/s" }, { bc = 0.424 }]',
-).replace('name = "minimal"', 'name = "bands"')
-CUSTOM_PROFILE = (
-    MINIMAL_PROFILE.replace('bc = 0.223\ndrag_model = "G7"', 'drag_model = "custom"').replace(
-        'name = "minimal"', 'name = "custom"'
+GEOMETRY = """\
+[bullet.geometry]
+ogive_length = 2.23
+meplat_diameter = 0.20
+base_diameter = 0.80
+boattail_length = 0.47
+rtr = 0.95
+"""
+BANDS_PROFILE = (
+    MINIMAL_PROFILE.replace(
+        'bc = 0.223\ndrag_model = "G7"',
+        'drag_model = "G1"\nbc_bands = [{ bc = 0.462, above = "2600 ft/s" }, { bc = 0.447, above = "1800 ft/s" }, { bc = 0.424 }]',
     )
+    .replace('name = "minimal"', 'name = "bands"')
+    .replace("[rifle]", GEOMETRY + "[rifle]")
+)
+CUSTOM_PROFILE = (
+    MINIMAL_PROFILE.replace('bc = 0.223\ndrag_model = "G7"', 'drag_model = "custom"')
+    .replace('name = "minimal"', 'name = "custom"')
+    .replace("[rifle]", GEOMETRY + "[rifle]")
     + '[bullet.drag_table]\nfile = "cd.csv"\n'
 )
 # CD against Mach of a boat-tail match bullet (the shape of the G7 function, scaled), with a byte-order mark
@@ -97,6 +115,9 @@ CUSTOM_DRAG = "\ufeffmach,cd\n" + "".join(
         (0.0, 0.5, 0.8, 0.9, 0.95, 1.0, 1.05, 1.1, 1.2, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0),
         (0.12, 0.12, 0.125, 0.14, 0.17, 0.36, 0.40, 0.40, 0.39, 0.35, 0.30, 0.27, 0.24, 0.20, 0.18),
     )
+)
+ZONED = (
+    'zones = ["300yd:8mph@10oclock", { start = "600 yd", speed = "5 mph", from = "2 oclock", vertical = "1 mph" }]\n'
 )
 SWEEP_PREPARED = [  # an imported a7p: the a7p written by coning from a bundled profile, read back
     ["profile", "export", "6.5cm-140-eldm", "--out", "{scratch}/device.a7p"],
@@ -116,6 +137,13 @@ def prepare(scratch: Path) -> None:
     (scratch / "bands.toml").write_text(BANDS_PROFILE, encoding="utf-8")
     (scratch / "custom.toml").write_text(CUSTOM_PROFILE, encoding="utf-8")
     (scratch / "cd.csv").write_text(CUSTOM_DRAG, encoding="utf-8")
+    from coning import profile as P
+
+    bundled = P.read_text("m118lr-175")[1]  # with wind zones along the range (docs/conditions.md)
+    (scratch / "zoned.toml").write_text(
+        bundled.replace('name = "m118lr-175"', 'name = "zoned"').replace("[wind]\n", "[wind]\n" + ZONED),
+        encoding="utf-8",
+    )
     for args in PREPARED + SWEEP_PREPARED:
         out = io.StringIO()
         with contextlib.redirect_stdout(out), contextlib.redirect_stderr(out):
@@ -320,71 +348,162 @@ def samples(scratch: Path) -> list[list[str]]:
     return runs
 
 
-def sweep_profiles(scratch: Path) -> list[str]:
-    """Every profile family of the sweep: the bundled ones, no aerodynamic data, BC bands, a custom drag table,
-    a [zero] section with powder temperature, a trued profile and an imported a7p."""
-    from coning import profile as P
+# --- the sweep: every command x both unit systems x the option families x every profile family -------------
 
-    return [*P.bundled_names()] + [
-        str(scratch / f"{n}.toml") for n in ("minimal", "bands", "custom", "cond", "trued", "device")
-    ]
-
-
-CONDITIONS = ["--latitude", "45", "--azimuth", "90", "--cant", "2", "--look-angle", "5"]
+NO_AERO = ("minimal", "device")  # profiles without the moments of inertia: jump, drift, stability, twist refuse
+AERO_COMMANDS = ("jump", "drift", "stability", "twist", "simulate")
+CONDITIONS = ["--latitude", "45", "--azimuth", "90", "--cant", "2", "--look-angle", "5"]  # Coriolis, cant, slope
 ZONES = ["--wind-zone", "300yd:15mph@3oclock", "--wind-zone", "700yd:5mph@10oclock"]
 
 
-def observed_at(prof: str, units: str, at: str, factor: float = 1.03) -> str:
-    """A come-up 3 % above the profile's predicted one at ``at``: what a truing sample observes."""
+def sweep_profiles(scratch: Path) -> list[str]:
+    """Every profile family of the sweep: the bundled ones, no aerodynamic data, BC bands, a custom drag table
+    (read with a byte-order mark), a [zero] section with powder temperature, a site and a spin limit, a trued
+    profile, an imported a7p, wind zones along the range."""
+    from coning import profile as P
+
+    return [*P.bundled_names()] + [
+        str(scratch / f"{n}.toml") for n in ("minimal", "bands", "custom", "cond", "trued", "device", "zoned")
+    ]
+
+
+def _predicted(prof: str, units: str, ranges: str) -> list[dict]:
+    """The profile's table rows at ``ranges``, as ``coning table`` gives them."""
     from coning.cli import batch
 
-    doc, code, _ = batch.run(["table", prof, "--range", at, "--units", units])
+    doc, code, _ = batch.run(["table", prof, "--range", ranges, "--units", units])
     if code:
-        raise SystemExit(f"`coning table {prof} --range {at}` failed: {doc.get('error')}")
-    return f"{doc['rows'][-1]['elevation_mil'] * factor:.2f}mil"
+        raise SystemExit(f"`coning table {prof} --range {ranges}` failed: {doc.get('error')}")
+    return doc["rows"]
 
 
-def sweep(scratch: Path, prof: str, units: str) -> list[list[str]]:
+def _subsonic(prof: str, units: str, *flags: str) -> tuple[str, float]:
+    """(a range where the bullet flies below Mach 0.9, the elevation there in mil): a ``true drag`` sample."""
+    from coning.cli import batch
+
+    unit = "yd" if units == "imperial" else "m"
+    doc, code, _ = batch.run(["table", prof, "--range", "500:2500:100", *flags, "--units", units])
+    if code:
+        raise SystemExit(f"`coning table {prof}` failed: {doc.get('error')}")
+    row = next((r for r in doc["rows"] if r["mach"] < 0.9), doc["rows"][-1])
+    return f"{row[f'range_{unit}']:g}{unit}", row["elevation_mil"]
+
+
+def sweep(scratch: Path, prof: str, units: str, index: int = 0) -> list[list[str]]:
     """The sweep's command lines for one profile in one unit system (tests/test_schema_sweep.py runs every
     profile of ``sweep_profiles`` in both): every command with JSON, plain and with the option families
-    (conditions: Coriolis, cant, look angle; wind zones; --sigma; truing by the profile)."""
+    (Coriolis, cant and look angle; wind zones; --sigma; truing observations 2-3 % off the prediction; Monte
+    Carlo spreads). ``index`` varies the 6-DoF run between profiles (short, crosswind, a wind zone)."""
     u = ["--units", units]
-    at = "600yd" if units == "imperial" else "550m"
-    seen = observed_at(prof, units, at)
-    return [
+    yd = units == "imperial"
+    near, mid, far = ("300yd", "600yd", "900yd") if yd else ("275m", "550m", "825m")
+    muzzle, *rows = _predicted(prof, units, f"0,{near},{mid},{far}")
+    seen = [f"{row['elevation_mil'] * 1.03:.2f}mil" for row in rows]
+    chrono = f"{muzzle['velocity_fps' if yd else 'velocity_mps'] * 0.99:.1f}{'fps' if yd else 'mps'}"
+    at_chrono = ["--chrono", chrono, "--chrono-at", "15ft"]
+    aero = not any(Path(prof).stem == n for n in NO_AERO)
+    sub, sub_elevation = _subsonic(prof, units)
+    sub_c, sub_c_elevation = _subsonic(prof, units, *CONDITIONS)
+    runs = [
         ["table", prof, *u],
         ["table", prof, "--range", "0:1000:250", *CONDITIONS, *u],
         ["table", prof, "--range", "100,500,900", "--wind", "10", "--wind-from", "3oclock", *ZONES, *u],
-        ["jump", prof, "--wind", "10", *u],
-        ["jump", prof, "--wind", "8", "--wind-from", "3oclock", *CONDITIONS, *u],
-        ["drift", prof, *u],
-        ["drift", prof, "--range", "300,800", *CONDITIONS, *ZONES, *u],
-        ["stability", prof, *u],
-        ["stability", prof, "--at", at, *CONDITIONS, *u],
-        ["twist", prof, *u],
+        ["table", prof, "--range", "200,600", "--come-ups", "incremental", "--target-speed", "3", *u],
+        ["table", prof, "--range", "300,700", "--sg", "1.6", "--jump-method", "litz", "--drift-method", "litz", *u],
         ["card", prof, "--size", "index", *u],
         ["card", prof, "--winds", "5,10", *CONDITIONS, *ZONES, *u],
-        ["pbr", prof, "--vital", "8in", *u],
+        ["card", prof, "--target-speed", "3,6", "--come-ups", "incremental", "--min-velocity", "1500", *u],
+        ["pbr", prof, "--vital", "6in", *u],
+        ["pbr", prof, "--vital", "10in", "--sight-height", "2in", *u],
         ["profile", "show", prof, *u],
         ["profile", "show", prof, *CONDITIONS, *ZONES, *u],
-        ["true", "mv", prof, "--at", at, "--observed", seen, *u],
-        ["true", "mv", prof, "--at", at, "--observed", seen, "--sigma", "0.1mil", *CONDITIONS, *u],
+        ["profile", "show", prof, "--mv", "2700" if yd else "820", "--wind", "5", "--wind-from", "4oclock", *u],
+        ["true", "mv", prof, "--at", mid, "--observed", seen[1], *u],
+        ["true", "mv", prof, "--at", mid, "--observed", seen[1], "--sigma", "0.1mil", *CONDITIONS, *u],
+        ["true", "drag", prof, "--at", sub, "--observed", f"{sub_elevation * 1.01:.2f}mil", *u],
+        ["true", "drag", prof, "--at", sub_c, "--observed", f"{sub_c_elevation * 1.01:.2f}mil", *CONDITIONS, *u],
+        [
+            "true",
+            "fit",
+            prof,
+            *("--at", near, "--observed", seen[0], "--at", mid, "--observed", seen[1]),
+            *("--at", far, "--observed", seen[2], "--sigma", "0.1mil"),
+            *u,
+        ],
+        [
+            "true",
+            "fit",
+            prof,
+            *("--at", mid, "--observed", seen[1], "--at", far, "--observed", seen[2]),
+            *("--mv-sd", "15" if yd else "5", "--bc-sd", "3%", *at_chrono, "--chrono-sd", "10fps", "--sigma", "0.1mil"),
+            *u,
+        ],
+        ["true", "mv", prof, *at_chrono, "--sigma", "10fps", *u],
+        ["true", "fit", prof, "--at", near, "--observed", seen[0], "--sigma", "0.1mil", *u],
+        ["table", prof, "--range", "0:3000:500", "--min-energy", "500", "--target-height", "10in", *u],
+        ["table", prof, "--range", "500", "--mv", "2650" if yd else "808", *u],
+        ["montecarlo", prof, "--range", near, "--shots", "30", "--seed", "3", "--mv", "2650" if yd else "808", *u],
         ["true", "sight", prof, "--dialed", "10mil", "--moved", "35.28in", "--at", "100yd", *u],
-        ["montecarlo", prof, "--range", at, "--shots", "50", "--seed", "1", "--no-sources", *u],
+        ["montecarlo", prof, "--range", mid, "--shots", "40", "--seed", "1", "--no-sources", *u],
+        [
+            "montecarlo",
+            prof,
+            *("--range", far, "--shots", "40", "--seed", "2", "--mv-sd", "10", "--wind-sd", "2"),
+            *("--target", "12x18in", *CONDITIONS, *u),
+        ],
     ]
+    if aero:
+        simulate = [
+            ["--duration", "0.04"],
+            ["--to-range", "60yd", "--wind", "10", "--wind-from", "3oclock"],
+            ["--duration", "0.05", "--wind-zone", "30yd:10mph@3oclock", "--initial-yaw", "1"],
+        ][index % 3]
+        runs += [
+            ["jump", prof, "--wind", "10", *u],
+            ["jump", prof, "--wind", "8", "--wind-from", "3oclock", *CONDITIONS, *u],
+            ["drift", prof, *u],
+            ["drift", prof, "--range", "300,800", *CONDITIONS, *ZONES, *u],
+            ["stability", prof, *u],
+            ["stability", prof, "--at", mid, *CONDITIONS, *u],
+            ["stability", prof, "--at", sub, "--sg", "1.3", *u],
+            ["drift", prof, "--range", f"0,{near},{sub}", "--method", "all", *u],
+            ["drift", prof, "--method", "scf", "--sg", "1.4", *u],
+            ["twist", prof, *u],
+            ["simulate", prof, *simulate, *u],
+        ]
+    return runs
+
+
+SWEEP_EXTRA = [  # the documents that take no profile
+    ["profile", "list"],
+    ["bullets", "search", "sierra 168"],
+    ["bullets", "search", "berger 6.5"],
+    ["bullets", "search", "hornady eld"],
+    ["bullets", "search", "no such bullet anywhere"],
+]
+
+
+def sweep_runs(scratch: Path) -> list[list[str]]:
+    """Every command line of the sweep (``prepare`` made the profiles)."""
+    runs = []
+    for k, prof in enumerate(sweep_profiles(scratch)):
+        for units in ("imperial", "metric"):
+            runs += sweep(scratch, prof, units, k)
+    return runs + SWEEP_EXTRA
 
 
 BAD_REQUESTS = ['{"id": 1, "args": ["table", "--range", "x"]}', "not json"]
 
 
-def documents(scratch: Path) -> list[tuple[str, dict]]:
-    """(sample, document) for every sample, run in-process as ``coning batch`` runs a request."""
+def documents(scratch: Path, with_sweep: bool = True) -> list[tuple[str, dict]]:
+    """(sample, document) for every sample (and every command line of the sweep), run in-process as
+    ``coning batch`` runs a request."""
     from coning.cli import batch
 
     prepare(scratch)
 
     out = []
-    for args in samples(scratch):
+    for args in samples(scratch) + (sweep_runs(scratch) if with_sweep else []):
         doc, code, _ = batch.run(args)
         if code:
             raise SystemExit(f"sample `coning {' '.join(args)}` failed: {doc.get('error')}")
@@ -534,6 +653,48 @@ def merge(old: dict | None, new: dict, path: str, changes: list[tuple[str, str]]
 
 
 INCOMPATIBLE = ("widened", "optional", "removed")
+
+NO_ERRORS = "always null: this truing has no standard errors (`coning true fit` gives them)"
+REVIEWED = {  # what no document can show, typed from the code that builds it (output/truing_view.py, views.py)
+    "coning.true.mv": {"warnings": {"items": {"type": "string"}}},
+    "coning.twist": {"warnings": {"items": {"type": "string"}}},
+    "coning.true.drag": {"standard_errors": {"type": "null", "description": NO_ERRORS}},
+    "coning.true.sight": {
+        "standard_errors": {"type": "null", "description": NO_ERRORS},
+        "residuals": {"maxItems": 0, "description": "always empty: a tall-target test has no come-up to compare"},
+    },
+}
+
+
+def reviewed(name: str, schema: dict) -> dict:
+    """``schema`` with the keys of ``REVIEWED`` typed as reviewed (in every unit system's variant)."""
+    out = copy.deepcopy(schema)
+    for variant in variants(out).values():
+        for key, patch in REVIEWED.get(name, {}).items():
+            variant["properties"][key].update(patch)
+    return out
+
+
+def unreviewed_gaps(name: str, schema: dict) -> list[str]:
+    """Keys typed only null and lists without an item type (a schema inferred from too few documents), but for
+    those of ``REVIEWED``."""
+    gaps = []
+
+    def walk(node: dict, path: str, known: bool) -> None:
+        types = _types(node)
+        if not known and (types == ["null"] or ("array" in types and "items" not in node and "maxItems" not in node)):
+            gaps.append(path)
+        for k, sub in node.get("properties", {}).items():
+            walk(sub, f"{path}.{k}", False)
+        if isinstance(node.get("items"), dict):
+            walk(node["items"], f"{path}[]", False)
+        if isinstance(node.get("additionalProperties"), dict):
+            walk(node["additionalProperties"], f"{path}.*", False)
+
+    for system, variant in variants(schema).items():
+        for k, sub in variant.get("properties", {}).items():
+            walk(sub, f"{system or '(top)'}.{k}", k in REVIEWED.get(name, {}))
+    return gaps
 
 
 def merge_schema(old: dict, new: dict, prune: bool) -> tuple[dict, list[tuple[str, str]]]:
@@ -700,12 +861,18 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--update", action="store_true", help="widen the schemas and rewrite docs/json.md's key lists")
     ap.add_argument("--prune", action="store_true", help="with --update: drop keys no sample shows")
+    ap.add_argument(
+        "--same-documents",
+        action="store_true",
+        help="with --update: the documents did not change, the schemas were wrong: keep the versions",
+    )
+    ap.add_argument("--no-sweep", action="store_true", help="the samples only, not the sweep (faster)")
     args = ap.parse_args(argv)
     sys.path.insert(0, str(ROOT / "src"))
     from coning.output import schemas as S
 
     with tempfile.TemporaryDirectory(prefix="coning-schemas-") as scratch:
-        docs = documents(Path(scratch))
+        docs = documents(Path(scratch), with_sweep=not args.no_sweep)
     by_name: dict[str, list[dict]] = {}
     for _, doc in docs:
         by_name.setdefault(doc["schema"], []).append(doc)
@@ -723,7 +890,11 @@ def main(argv=None) -> int:
             else:
                 merged, changes = merge_schema(old, new, args.prune)
             base = committed(S.path(name))
-            merged = versioned(merged, base)
+            merged = reviewed(name, merged)
+            if args.same_documents and old is not None:
+                set_version(merged, old["properties"]["schema_version"]["const"])
+            else:
+                merged = versioned(merged, base)
             for kind, where in changes:
                 print(f"{name}: {kind} {where}")
             version = merged["properties"]["schema_version"]["const"]

@@ -164,7 +164,8 @@ def resolve_columns(tabs: list[Tabular], text: str | None) -> list[str] | None:
     names = [n.strip() for n in text.split(",")]
     known = column_names(tabs)
     if not all(names):
-        raise InputError(f"expected a list of column names or 'all'; columns: {', '.join(known)}")
+        empty = "" if not any(names) else f"an empty item in {text!r}; "
+        raise InputError(f"{empty}expected a list of column names or 'all'; columns: {', '.join(known)}")
     if names == ["all"]:
         return known
     chosen = []
