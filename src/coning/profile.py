@@ -1078,7 +1078,9 @@ def _bc_bands(r: _Reader, raw) -> tuple[tuple[float, float], ...] | None:
     for a, b in zip(out, out[1:]):
         if b[0] == a[0]:
             r.problem(
-                key, f"{key}[{a[2]}] and {key}[{b[2]}] both start at the same velocity ({raw[b[2]].get('above', 0)!r})"
+                key,
+                f"{key}[{min(a[2], b[2])}] and {key}[{max(a[2], b[2])}] both start at the same velocity "
+                f"({raw[b[2]].get('above', 0)!r})",
             )
             return None
     return tuple((v, bc) for v, bc, _ in out)
