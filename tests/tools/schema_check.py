@@ -116,6 +116,12 @@ CUSTOM_DRAG = "\ufeffmach,cd\n" + "".join(
         (0.12, 0.12, 0.125, 0.14, 0.17, 0.36, 0.40, 0.40, 0.39, 0.35, 0.30, 0.27, 0.24, 0.20, 0.18),
     )
 )
+MEASURED_PROFILE = MINIMAL_PROFILE.replace('name = "minimal"', 'name = "measured"').replace(
+    "[rifle]",
+    # measured inertia and some coefficients, no geometry: CDα² and the damping moments unknown (null)
+    '[bullet.inertia]\nix = "0.000247 lb*in^2"\niy = "0.001838 lb*in^2"\n'
+    "[bullet.aero]\nmach = [0.8, 2.0, 2.5]\ncl_alpha = [2.2, 2.58, 2.85]\ncm_alpha = [2.4, 2.79, 2.56]\n[rifle]",
+)
 ZONED = (
     'zones = ["300yd:8mph@10oclock", { start = "600 yd", speed = "5 mph", from = "2 oclock", vertical = "1 mph" }]\n'
 )
@@ -136,6 +142,7 @@ def prepare(scratch: Path) -> None:
     (scratch / "minimal.toml").write_text(MINIMAL_PROFILE, encoding="utf-8")
     (scratch / "bands.toml").write_text(BANDS_PROFILE, encoding="utf-8")
     (scratch / "custom.toml").write_text(CUSTOM_PROFILE, encoding="utf-8")
+    (scratch / "measured.toml").write_text(MEASURED_PROFILE, encoding="utf-8")
     (scratch / "cd.csv").write_text(CUSTOM_DRAG, encoding="utf-8")
     from coning import profile as P
 
@@ -351,7 +358,7 @@ def samples(scratch: Path) -> list[list[str]]:
 # --- the sweep: every command x both unit systems x the option families x every profile family -------------
 
 NO_AERO = ("minimal", "device")  # profiles without the moments of inertia: jump, drift, stability, twist refuse
-AERO_COMMANDS = ("jump", "drift", "stability", "twist", "simulate")
+NO_TWIST = ("measured",)  # twist needs CDα², which this profile does not give
 CONDITIONS = ["--latitude", "45", "--azimuth", "90", "--cant", "2", "--look-angle", "5"]  # Coriolis, cant, slope
 ZONES = ["--wind-zone", "300yd:15mph@3oclock", "--wind-zone", "700yd:5mph@10oclock"]
 
@@ -359,11 +366,12 @@ ZONES = ["--wind-zone", "300yd:15mph@3oclock", "--wind-zone", "700yd:5mph@10oclo
 def sweep_profiles(scratch: Path) -> list[str]:
     """Every profile family of the sweep: the bundled ones, no aerodynamic data, BC bands, a custom drag table
     (read with a byte-order mark), a [zero] section with powder temperature, a site and a spin limit, a trued
-    profile, an imported a7p, wind zones along the range."""
+    profile, an imported a7p, wind zones along the range, measured inertia and coefficients without CDα²."""
     from coning import profile as P
 
     return [*P.bundled_names()] + [
-        str(scratch / f"{n}.toml") for n in ("minimal", "bands", "custom", "cond", "trued", "device", "zoned")
+        str(scratch / f"{n}.toml")
+        for n in ("minimal", "bands", "custom", "measured", "cond", "trued", "device", "zoned")
     ]
 
 
@@ -410,9 +418,8 @@ def sweep(scratch: Path, prof: str, units: str, index: int = 0) -> list[list[str
         ["table", prof, "--range", "100,500,900", "--wind", "10", "--wind-from", "3oclock", *ZONES, *u],
         ["table", prof, "--range", "200,600", "--come-ups", "incremental", "--target-speed", "3", *u],
         ["table", prof, "--range", "300,700", "--sg", "1.6", "--jump-method", "litz", "--drift-method", "litz", *u],
-        ["card", prof, "--size", "index", *u],
-        ["card", prof, "--winds", "5,10", *CONDITIONS, *ZONES, *u],
-        ["card", prof, "--target-speed", "3,6", "--come-ups", "incremental", "--min-velocity", "1500", *u],
+        ["card", prof, "--size", "index", "--target-speed", "3,6", "--come-ups", "incremental", *u],
+        ["card", prof, "--winds", "5,10", "--min-velocity", "1500", *CONDITIONS, *ZONES, *u],
         ["pbr", prof, "--vital", "6in", *u],
         ["pbr", prof, "--vital", "10in", "--sight-height", "2in", *u],
         ["profile", "show", prof, *u],
@@ -468,7 +475,10 @@ def sweep(scratch: Path, prof: str, units: str, index: int = 0) -> list[list[str
             ["stability", prof, "--at", sub, "--sg", "1.3", *u],
             ["drift", prof, "--range", f"0,{near},{sub}", "--method", "all", *u],
             ["drift", prof, "--method", "scf", "--sg", "1.4", *u],
-            ["twist", prof, *u],
+            # a subsonic load: no firing-point ScF or jump (the procedure starts above Mach 1.2)
+            ["drift", prof, "--mv", "1200" if yd else "365", "--range", "100,300", *u],
+            ["jump", prof, "--mv", "1200" if yd else "365", "--wind", "10", *u],
+            *([["twist", prof, *u]] if Path(prof).stem not in NO_TWIST else []),
             ["simulate", prof, *simulate, *u],
         ]
     return runs
