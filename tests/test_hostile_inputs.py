@@ -97,6 +97,19 @@ def test_a_profile_nested_1000_deep_is_refused_in_one_line(coning_process, tmp_p
         assert "nested too deeply" in p.stderr and len(p.stderr.splitlines()) == 1, p.stderr
 
 
+def test_every_reader_of_a_deep_profile_or_value_answers_in_one_line(coning, tmp_path):
+    deep = tmp_path / "deep.toml"
+    deep.write_text("a = " + "[" * 1000 + "]" * 1000 + "\n", encoding="utf-8")
+    for args in (
+        ["true", "mv", deep, "--at", "600yd", "--observed", "4mil", "--write"],  # the [truing] check reads it first
+        ["profile", "new", "x", "--from", deep, "--out", tmp_path / "x.toml"],
+        ["profile", "new", "x", "--from", "m118lr-175", "--set", "rifle.zero_range=" + "[" * 1000 + "]" * 1000],
+    ):
+        p = coning(*args)
+        assert p.returncode == 2 and "Traceback" not in p.stderr and len(p.stderr.splitlines()) == 1, p.stderr
+    assert not (tmp_path / "x.toml").exists()
+
+
 def test_a_profile_nested_deeper_than_any_profile_key_is_refused_naming_the_key(coning, tmp_path):
     deep = tmp_path / "deep.toml"
     deep.write_text("[bullet]\nbc = " + "[" * 20 + "0.3" + "]" * 20 + "\n", encoding="utf-8")

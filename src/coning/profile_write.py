@@ -66,7 +66,7 @@ def _toml_value(text: str):
 
     try:
         return tomllib.loads(f"v = {text}")["v"]
-    except tomllib.TOMLDecodeError:
+    except (tomllib.TOMLDecodeError, RecursionError):  # nested too deep for TOML: the text, refused as a value
         return text
 
 

@@ -202,6 +202,10 @@ def _run(args: list[str]) -> int:
     except typer.Abort:
         sys.stderr.write("coning: aborted\n")
         return 130
+    except RecursionError:  # a hostile input (TOML arrays nested 1000 deep) read by a recursive parser
+        message = "an input is nested too deeply to read (arrays or tables hundreds of levels deep)"
+        session().failure = ("input", message, 2)
+        return _fail(message, 2)
 
 
 def failure(exc: Exception) -> tuple[str, str, int]:
