@@ -52,7 +52,7 @@ CASES = [
     (
         "bullet.bc_bands",
         [{"bc": 0.5, "above": "1 ft/s"}, {"bc": 0.4, "above": "1 ft/s"}],
-        "bullet.bc_bands: two bands start at the same velocity",
+        "bullet.bc_bands: bullet.bc_bands[0] and bullet.bc_bands[1] both start at the same velocity ('1 ft/s')",
     ),
     ("bullet.bc_atmosphere", "metro", 'bullet.bc_atmosphere: expected "icao" or "asm"'),
     ("bullet.drag_table.file", "cd.csv", "bullet.drag_table.file: cannot read"),
