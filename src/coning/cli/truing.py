@@ -723,9 +723,15 @@ def _notes(res, fmt: str) -> None:
 
 
 def _read(path: str, flag: str) -> str:
+    """A text file given by a flag: a byte-order mark (spreadsheets write one) is skipped, a file too large
+    to be an observations or chronograph file is refused before it is read."""
+    from .. import profile as P
     from ..errors import IOFailure
 
     try:
+        size = Path(path).stat().st_size if Path(path).is_file() else 0
+        if size > P.MAX_FILE_BYTES:
+            raise UsageProblem(P.too_large(f"{flag} {path}", size, "a text file of readings"))
         return Path(path).read_text(encoding="utf-8-sig")
     except FileNotFoundError:
         raise UsageProblem(f"{flag} {path}: no such file") from None

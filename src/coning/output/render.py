@@ -161,10 +161,11 @@ def resolve_columns(tabs: list[Tabular], text: str | None) -> list[str] | None:
     (``mach``, ``velocity``)."""
     if text is None:
         return None
-    names = [n.strip() for n in text.split(",") if n.strip()]
+    names = [n.strip() for n in text.split(",")]
     known = column_names(tabs)
-    if not names:
-        raise InputError(f"expected a list of column names or 'all'; columns: {', '.join(known)}")
+    if not all(names):
+        empty = "" if not any(names) else f"an empty item in {text!r}; "
+        raise InputError(f"{empty}expected a list of column names or 'all'; columns: {', '.join(known)}")
     if names == ["all"]:
         return known
     chosen = []
