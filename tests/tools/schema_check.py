@@ -459,12 +459,38 @@ def sweep(scratch: Path, prof: str, units: str, index: int = 0) -> list[list[str
             *("--target", "12x18in", *CONDITIONS, *u),
         ],
     ]
+    overrides = ["--bc", "0.25", "--drag-model", "G7", "--weight", "170gr", "--temperature", "5degC"]
+    overrides += ["--pressure", "950hPa", "--altitude", "900m", "--humidity", "50", "--zero", "200yd"]
+    overrides += ["--sight-height", "2in", "--twist", "9in", "--twist-direction", "left", "--length", "1.3in"]
+    observations = scratch / f"obs-{Path(prof).stem}-{units}.csv"
+    observations.write_text(
+        "range,come_up,unit,sigma\n"
+        f"{near},{rows[0]['elevation_moa'] * 1.03:.2f},moa,0.3\n"
+        f"{mid},{rows[1]['elevation_mil'] * 1.03:.2f},mil,0.1\n"
+        f"{far},{rows[2]['drop_in' if yd else 'drop_cm'] * 1.03:.1f},{'in' if yd else 'cm'},2\n"
+        f"15ft,{chrono},,10fps\n",
+        encoding="utf-8",
+    )
+    runs += [  # the shot's own flags, and the options that change no key but may change a value's type
+        ["table", prof, "--range", "100,600", "--no-truing", "--no-jump", "--no-spin-drift", *overrides, *u],
+        ["profile", "show", prof, "--no-truing", *overrides, *u],
+        ["card", prof, "--range", "0:800:200", "--target-angle", "45", "--target-speed", "3", *u],
+        ["true", "fit", prof, "--observations", str(observations), *u],
+        ["true", "fit", prof, "--observations", str(observations), "--mv-sd", "15" if yd else "5", *CONDITIONS, *u],
+        [
+            "montecarlo",
+            prof,
+            *("--range", mid, "--shots", "30", "--seed", "5", "--sources", "--wind-sd", "2"),
+            *(*ZONES, "--wind-zones-correlated", "--jump-method", "litz", "--drift-method", "litz", *u),
+        ],
+    ]
     if aero:
         simulate = [
             ["--duration", "0.04"],
             ["--to-range", "60yd", "--wind", "10", "--wind-from", "3oclock"],
             ["--duration", "0.05", "--wind-zone", "30yd:10mph@3oclock", "--initial-yaw", "1"],
-        ][index % 3]
+            ["--duration", "0.03", "--sample", "0.5", "--initial-pitch", "1", "--initial-pitch-rate", "5 deg/s"],
+        ][index % 4]
         runs += [
             ["jump", prof, "--wind", "10", *u],
             ["jump", prof, "--wind", "8", "--wind-from", "3oclock", *CONDITIONS, *u],
@@ -473,12 +499,18 @@ def sweep(scratch: Path, prof: str, units: str, index: int = 0) -> list[list[str
             ["stability", prof, *u],
             ["stability", prof, "--at", mid, *CONDITIONS, *u],
             ["stability", prof, "--at", sub, "--sg", "1.3", *u],
+            ["stability", prof, "--coning-angle", "0.3", "--mv", "2650" if yd else "808", *overrides, *u],
+            ["jump", prof, "--range", f"{near},{far}", "--wind", "10", "--wind-from", "2oclock", *overrides, *u],
             ["drift", prof, "--range", f"0,{near},{sub}", "--method", "all", *u],
             ["drift", prof, "--method", "scf", "--sg", "1.4", *u],
             # a subsonic load: no firing-point ScF or jump (the procedure starts above Mach 1.2)
             ["drift", prof, "--mv", "1200" if yd else "365", "--range", "100,300", *u],
             ["jump", prof, "--mv", "1200" if yd else "365", "--wind", "10", *u],
-            *([["twist", prof, *u]] if Path(prof).stem not in NO_TWIST else []),
+            *(
+                [["twist", prof, *u], ["twist", prof, "--target-sg", "1.4", "--target-sg", "3", "--e", "0.003", *u]]
+                if Path(prof).stem not in NO_TWIST
+                else []
+            ),
             ["simulate", prof, *simulate, *u],
         ]
     return runs
