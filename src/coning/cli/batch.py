@@ -114,9 +114,23 @@ def _lines(stream):
 
 def _dumps(doc: dict, number: int) -> str:
     try:
-        return json.dumps(doc, ensure_ascii=False, allow_nan=False)
+        text = json.dumps(doc, ensure_ascii=False, allow_nan=False)
+        text.encode("utf-8")
+        return text
+    except UnicodeEncodeError:  # a lone surrogate (never: requests are checked): escaped, still JSON
+        return json.dumps(doc, allow_nan=False)
     except (ValueError, TypeError, RecursionError):  # never: ids are checked; a bug is still answered
         return json.dumps(_error(None, INTERNAL, f"line {number}: the answer is not JSON", 1, number))
+
+
+def _not_text(value) -> bool:
+    """Whether ``value`` (the id or args, checked for nesting already) holds a lone surrogate such as
+    ``"\\ud800"``: JSON can escape one, but it is no character and cannot be written as UTF-8."""
+    try:
+        json.dumps(value, ensure_ascii=False).encode("utf-8")
+    except UnicodeEncodeError:
+        return True
+    return False
 
 
 def _nesting(line: str) -> int:
@@ -180,6 +194,9 @@ def run_line(line: str, number: int = 1) -> tuple[dict, int, str]:
             2,
             "",
         )
+    if _not_text(request):
+        message = f"line {number}: a string holds a lone surrogate (such as \\ud800), not a character"
+        return _error(None, BAD_REQUEST, message, 2, number), 2, ""
     rid = request.get("id")
     unknown = sorted(set(request) - {"id", "args"})
     if unknown:
