@@ -49,6 +49,8 @@ def _bad_lines() -> list[tuple[bytes, str]]:
         (b'{"id": 8, "args": ["twist", "a\\u0000b"]}', "NUL"),
         (b'{"id": 9, "args": ["table", "--range", "100,,300"]}', "empty item"),
         (b'{"id": 10, "args": ["table", "--range", "100", "--range", "300"]}', "given more than once"),
+        (b'{"id": 12, "args": ["table", "--range"]}', "'--range' requires an argument"),  # not --format's json
+        (b'{"id": 13, "args": ["profile"]}', "`profile` needs a command: profile export"),
         (b'{"id": 11, "args": ["twist", "\\ud800"]}', "lone surrogate"),
         (b'{"id": "\\udc00", "args": ["twist"]}', "lone surrogate"),
     ]

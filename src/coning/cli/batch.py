@@ -239,6 +239,9 @@ def run(args: list[str], rid: Any = None) -> tuple[dict, int, str]:
     for word in words:
         target = target.get_command(None, word)
     named = words and not hasattr(target, "get_command")
+    if words and not named:  # a group alone (`profile`): its help is no answer
+        shown = ", ".join(f"{' '.join(words)} {c}" for c in sorted(target.commands))
+        return _error(rid, "usage", f"`{' '.join(words)}` needs a command: {shown}", 2), 2, ""
     if named and not takes_json(target):
         return (
             _error(
@@ -253,7 +256,7 @@ def run(args: list[str], rid: Any = None) -> tuple[dict, int, str]:
     forced = list(args)
     if named:
         forced = _without_format(forced)
-        at = forced.index("--") if "--" in forced else len(forced)
+        at = _after(forced, words)  # right after the command's name: no option of the request can take it
         forced[at:at] = ["--format", "json"]  # a --format in the request is replaced
     out, err = io.StringIO(), io.StringIO()
     context = contextvars.copy_context()  # the request's session stays in it
@@ -287,6 +290,17 @@ def run(args: list[str], rid: Any = None) -> tuple[dict, int, str]:
     if not isinstance(doc, dict):
         return _error(rid, NO_DOCUMENT, "the command printed no JSON document", 2), 2, err.getvalue()
     return {"id": rid, **doc}, 0, err.getvalue()
+
+
+def _after(args: list[str], words: list[str]) -> int:
+    """The index in ``args`` just after the last of the command's ``words`` (``profile show``)."""
+    k = 0
+    for i, arg in enumerate(args):
+        if arg == words[k]:
+            k += 1
+            if k == len(words):
+                return i + 1
+    return len(args)
 
 
 def _without_format(args: list[str]) -> list[str]:
