@@ -151,6 +151,10 @@ def prepare(scratch: Path) -> None:
         bundled.replace('name = "m118lr-175"', 'name = "zoned"').replace("[wind]\n", "[wind]\n" + ZONED),
         encoding="utf-8",
     )
+    user = P.user_dir()  # profile list: a user's own profile and a broken one beside the bundled ones
+    user.mkdir(parents=True, exist_ok=True)
+    (user / "mine.toml").write_text(MINIMAL_PROFILE.replace('name = "minimal"', 'name = "mine"'), encoding="utf-8")
+    (user / "broken.toml").write_text("garbage = [\n", encoding="utf-8")
     for args in PREPARED + SWEEP_PREPARED:
         out = io.StringIO()
         with contextlib.redirect_stdout(out), contextlib.redirect_stderr(out):
