@@ -210,3 +210,16 @@ def test_a_drag_table_with_a_byte_order_mark_is_read(coning, tmp_path):
         assert p.returncode == 0, p.stderr
         results.append(p.stdout)
     assert results[0] == results[1]
+
+
+@pytest.mark.parametrize(
+    "name, says", [("/dev/zero", "not a regular file (a pipe or a device)"), (".", "is a directory")]
+)
+def test_a_drag_table_that_is_a_device_or_a_folder_is_refused_without_reading_it(coning, tmp_path, name, says):
+    prof = tmp_path / "custom.toml"
+    prof.write_text(
+        BAND_PROFILE.replace('drag_model = "G1"\n', 'drag_model = "custom"\n')
+        .replace('bc_bands = [{ bc = 0.462, above = "2600 ft/s" }, { bc = 0.447 }, { bc = 0.424 }]\n', "")
+        .replace("[rifle]", f'[bullet.drag_table]\nfile = "{name}"\n[rifle]')
+    )
+    _one_line_refusal(coning("table", prof), "bullet.drag_table.file: cannot read", says)

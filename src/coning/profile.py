@@ -995,13 +995,9 @@ def _drag_csv(r: _Reader, name, source: str) -> tuple[tuple[float, ...], tuple[f
     else:
         where = Path(name) if Path(name).is_absolute() else Path(source).parent / name
     try:
-        size = where.stat().st_size if where.is_file() else 0
-        if size > MAX_FILE_BYTES:
-            r.problem(key, too_large(repr(str(where)), size, "a drag table"))
-            return None
-        text = where.read_text(encoding="utf-8-sig")  # a byte-order mark (spreadsheets write one) is skipped
-    except (OSError, UnicodeDecodeError) as exc:
-        r.problem(key, f"cannot read {str(where)!r}: {exc.__class__.__name__}: {exc}")
+        text = read_small_text(where, "a drag table")
+    except ValueError as exc:
+        r.problem(key, f"cannot read {str(where)!r}: {exc}")
         return None
     rows = [
         [c.strip() for c in line.split(",")]
@@ -1606,6 +1602,28 @@ MAX_NESTING = 16  # tables and arrays within each other in a profile: [truing.co
 
 def too_large(shown: str, size: int, what: str) -> str:
     return f"{shown}: too large ({size / (1 << 20):.1f} MiB); {what} is at most {MAX_FILE_BYTES >> 20} MiB"
+
+
+def read_small_text(path: Path, what: str) -> str:
+    """The text of a small file a profile names or a flag is given (a drag table, an observations file): UTF-8,
+    a byte-order mark skipped (spreadsheets write one), at most ``MAX_FILE_BYTES`` read. ValueError with the
+    reason for a missing file, a directory, a pipe or a device (reading one could wait for ever or never
+    end), a larger file, bytes that are not UTF-8 or another OS error."""
+    try:
+        if path.exists() and not path.is_file():
+            raise ValueError("is a directory" if path.is_dir() else "not a regular file (a pipe or a device)")
+        with open(path, "rb") as fh:
+            data = fh.read(MAX_FILE_BYTES + 1)
+    except FileNotFoundError:
+        raise ValueError("no such file") from None
+    except OSError as exc:
+        raise ValueError(exc.strerror or str(exc)) from None
+    if len(data) > MAX_FILE_BYTES:
+        raise ValueError(f"too large (over {MAX_FILE_BYTES >> 20} MiB); {what} is at most {MAX_FILE_BYTES >> 20} MiB")
+    try:
+        return data.decode("utf-8-sig")
+    except UnicodeDecodeError as exc:
+        raise ValueError(f"not UTF-8 text (byte 0x{data[exc.start]:02x} at position {exc.start})") from None
 
 
 def decode(source: str, text: str) -> dict:
