@@ -114,9 +114,23 @@ def _lines(stream):
 
 def _dumps(doc: dict, number: int) -> str:
     try:
-        return json.dumps(doc, ensure_ascii=False, allow_nan=False)
+        text = json.dumps(doc, ensure_ascii=False, allow_nan=False)
+        text.encode("utf-8")
+        return text
+    except UnicodeEncodeError:  # a lone surrogate (never: requests are checked): escaped, still JSON
+        return json.dumps(doc, allow_nan=False)
     except (ValueError, TypeError, RecursionError):  # never: ids are checked; a bug is still answered
         return json.dumps(_error(None, INTERNAL, f"line {number}: the answer is not JSON", 1, number))
+
+
+def _not_text(value) -> bool:
+    """Whether ``value`` (the id or args, checked for nesting already) holds a lone surrogate such as
+    ``"\\ud800"``: JSON can escape one, but it is no character and cannot be written as UTF-8."""
+    try:
+        json.dumps(value, ensure_ascii=False).encode("utf-8")
+    except UnicodeEncodeError:
+        return True
+    return False
 
 
 def _nesting(line: str) -> int:
@@ -180,6 +194,9 @@ def run_line(line: str, number: int = 1) -> tuple[dict, int, str]:
             2,
             "",
         )
+    if _not_text(request):
+        message = f"line {number}: a string holds a lone surrogate (such as \\ud800), not a character"
+        return _error(None, BAD_REQUEST, message, 2, number), 2, ""
     rid = request.get("id")
     unknown = sorted(set(request) - {"id", "args"})
     if unknown:
@@ -222,6 +239,9 @@ def run(args: list[str], rid: Any = None) -> tuple[dict, int, str]:
     for word in words:
         target = target.get_command(None, word)
     named = words and not hasattr(target, "get_command")
+    if words and not named:  # a group alone (`profile`): its help is no answer
+        shown = ", ".join(f"{' '.join(words)} {c}" for c in sorted(target.commands))
+        return _error(rid, "usage", f"`{' '.join(words)}` needs a command: {shown}", 2), 2, ""
     if named and not takes_json(target):
         return (
             _error(
@@ -236,7 +256,7 @@ def run(args: list[str], rid: Any = None) -> tuple[dict, int, str]:
     forced = list(args)
     if named:
         forced = _without_format(forced)
-        at = forced.index("--") if "--" in forced else len(forced)
+        at = _after(forced, words)  # right after the command's name: no option of the request can take it
         forced[at:at] = ["--format", "json"]  # a --format in the request is replaced
     out, err = io.StringIO(), io.StringIO()
     context = contextvars.copy_context()  # the request's session stays in it
@@ -270,6 +290,17 @@ def run(args: list[str], rid: Any = None) -> tuple[dict, int, str]:
     if not isinstance(doc, dict):
         return _error(rid, NO_DOCUMENT, "the command printed no JSON document", 2), 2, err.getvalue()
     return {"id": rid, **doc}, 0, err.getvalue()
+
+
+def _after(args: list[str], words: list[str]) -> int:
+    """The index in ``args`` just after the last of the command's ``words`` (``profile show``)."""
+    k = 0
+    for i, arg in enumerate(args):
+        if arg == words[k]:
+            k += 1
+            if k == len(words):
+                return i + 1
+    return len(args)
 
 
 def _without_format(args: list[str]) -> list[str]:
