@@ -223,7 +223,7 @@ def dynamic_warning(rows, out: Out, brief: bool = False) -> str:
     first, last = bad[0], rows[-1]
     where = "the muzzle" if first.range == 0 else f"{out('range', first.range):.0f} {out.unit('range')}"
     if brief:
-        return f"WARNING dynamically unstable from {where} (Sd {first.sd:.3f}, linear theory)"
+        return f"WARNING dynamically unstable from {where} (Sd {first.sd:.3f}; Magnus moment)"
     return (
         f"WARNING dynamically unstable from {where} "
         f"(Sd {first.sd:.3f}, Sg {first.sg:.2f}; stable needs 1/Sg < Sd (2 - Sd)): by linear theory the "
