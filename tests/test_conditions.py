@@ -219,7 +219,7 @@ def test_mv_at_the_reference_temperature_is_unchanged():
     at_ref = sensitivity("1.2 ft/s/degF", powder_t="59 degF")
     assert at_ref.rifle.muzzle_velocity == pytest.approx(plain.rifle.muzzle_velocity, rel=1e-12)
     same_rows(rows(plain), rows(at_ref))
-    assert "as given" in plain.conditions.reason
+    assert plain.conditions.reason.code == "mv.as_given"
 
 
 def test_the_linear_forms_agree():
@@ -236,7 +236,9 @@ def test_the_linear_forms_agree():
     ):
         p = sensitivity(text)
         assert p.rifle.muzzle_velocity == pytest.approx(want, rel=1e-12), text
-    assert "rifle.powder_sensitivity" in p.conditions.reason and "rifle.powder_temperature" in p.conditions.reason
+    reason = p.conditions.reason
+    assert reason.code == "mv.sensitivity" and "rifle.powder_sensitivity" in reason.keys
+    assert reason["source"] == "rifle.powder_temperature"
 
 
 def test_the_table_agrees_with_the_linear_form_and_warns_outside():
@@ -256,11 +258,11 @@ def test_the_table_agrees_with_the_linear_form_and_warns_outside():
         outside = parse(temp, "temperature") < parse("0 degF", "temperature") or parse(temp, "temperature") > parse(
             "100 degF", "temperature"
         )
-        assert bool(tabled.conditions.warning) == outside, (temp, tabled.conditions.warning)
+        assert (tabled.conditions.warning is not None) == outside, (temp, tabled.conditions.warning)
         if outside:
-            assert "extrapolated" in tabled.conditions.reason
+            assert tabled.conditions.reason.code == "mv.table_extrapolated"
             assert tabled.conditions.warning in table.build(tabled).notes
-        assert "--powder-temperature" in tabled.conditions.reason
+        assert tabled.conditions.reason["source"] == "--powder-temperature"
 
 
 def test_powder_defaults_to_the_air_temperature():
@@ -273,7 +275,7 @@ def test_powder_defaults_to_the_air_temperature():
     )
     assert cold.rifle.muzzle_velocity == pytest.approx((2600.07 - 20 * 1.2) * FOOT, rel=1e-12)
     assert cold.conditions.powder_temperature == pytest.approx(cold.air.temperature)
-    assert "the air temperature" in cold.conditions.reason
+    assert cold.conditions.reason["source"] == "the air temperature"
 
 
 def test_powder_functions():

@@ -53,4 +53,4 @@ def test_a_load_trued_in_the_cold_is_flown_faster_on_a_hot_day(tmp_path):
         f"flown {hot.rifle.muzzle_velocity / FOOT:.2f} ft/s at 90 degF; the trued {trued:.2f} at 20 degF "
         f"plus 70 degF x {SENSITIVITY} ft/s/degF is {expected:.2f}"
     )
-    assert "carried to powder" in hot.conditions.reason
+    assert hot.conditions.reason.code == "mv.trued_carried"

@@ -14,10 +14,20 @@ from __future__ import annotations
 
 
 class ConingError(Exception):
-    """Base of every error coning reports to the user."""
+    """Base of every error coning reports to the user.
+
+    ``key``: what the error is about, when it is one input (a profile key such as ``"rifle.twist"``, or the
+    name of a library argument such as ``"out"``, which the CLI maps to its flag: ``cli/flags.py``);
+    ``values``: the facts of the error in SI (``{"path": ...}``), for a caller that words it itself. Both
+    are optional: ``ConingError("message")`` is as before."""
 
     code = "error"  # the machine-readable name of the error (`coning batch`)
     exit_code = 2
+
+    def __init__(self, *args, key: str | None = None, values: dict | None = None):
+        super().__init__(*args)
+        self.key = key
+        self.values = dict(values or {})
 
 
 class InputError(ConingError):

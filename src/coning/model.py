@@ -10,6 +10,7 @@ from typing import NamedTuple
 
 from .atmosphere import Air
 from .drag import reference_area
+from .notes import Note
 from .records import dataclass
 
 
@@ -94,12 +95,13 @@ class Powder:
 
 @dataclass(frozen=True)
 class MuzzleVelocity:
-    """The muzzle velocity a profile flies, the powder temperature it is for, and why."""
+    """The muzzle velocity a profile flies, the powder temperature it is for, and why (``notes.Note``, written
+    in the document's units by ``output/notes.py``)."""
 
     velocity: float  # m/s
     powder_temperature: float  # K
-    reason: str
-    warning: str = ""  # e.g. a temperature outside the measured table
+    reason: Note  # code mv.*
+    warning: Note | None = None  # e.g. a temperature outside the measured table (mv.outside_table)
 
 
 class WindZone(NamedTuple):

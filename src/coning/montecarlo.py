@@ -177,7 +177,7 @@ class Problem:
     drift: np.ndarray  # m, positive right, at each range
     jump_per_rad: np.ndarray  # m of vertical offset per rad of jump, at each drift_range
     corrections: tuple[_table.Correction, _table.Correction]
-    notes: tuple[str, ...] = ()  # the range table's notes (a fallback, a held drag table)
+    notes: tuple = ()  # str | notes.Note: the range table's notes (a fallback, a held drag table)
     # The winds read apart: each zone of ``base.wind_zones`` -> its wind (0: the wind at the muzzle, the
     # plain wind or a zone from 0; 1, 2, ...: the zones beyond, in range order).
     zone_wind: tuple[int, ...] = ()

@@ -45,6 +45,7 @@ from .model import (  # noqa: F401 (re-exported)
     WindZone,
     Zero,
 )
+from .notes import SOURCES, Note, note
 
 SCHEMA_VERSION = 1
 DEFAULT_PROFILE = "paper-308-168"
@@ -390,9 +391,7 @@ def parse_profile(data: dict, source: str, origins: dict[str, str] | None = None
             if powder_t is not None
             else "the air temperature"
         )
-        conditions = _muzzle_velocity(
-            r, powder, powder_t if powder_t is not None else air.temperature, source_t, system
-        )
+        conditions = _muzzle_velocity(r, powder, powder_t if powder_t is not None else air.temperature, source_t)
     rifle = None
     if None not in (twist_v, sign, sight, zero, conditions):
         rifle = Rifle(
@@ -440,7 +439,7 @@ def parse_profile(data: dict, source: str, origins: dict[str, str] | None = None
             )
 
     site = _site(r, data.get("site", {}))
-    zero_spec = _zero(r, data.get("zero"), air, powder, conditions, system)
+    zero_spec = _zero(r, data.get("zero"), air, powder, conditions)
     sh = data.get("shot", {})
     cant = r.quantity(sh if isinstance(sh, dict) else {}, "cant", "shot.", "angle", default=0.0)
     if cant is not None and abs(cant) > MAX_CANT:
@@ -463,7 +462,7 @@ def parse_profile(data: dict, source: str, origins: dict[str, str] | None = None
             if "rifle.muzzle_velocity" in r.origins:  # a flag on this command line wins over the trued value
                 truing = replace(truing, muzzle_velocity=None, mv_overridden=r.origins["rifle.muzzle_velocity"])
             else:
-                flown, reason = _trued_velocity(truing, powder, conditions, system)
+                flown, reason = _trued_velocity(truing, powder, conditions)
                 rifle = replace(rifle, muzzle_velocity=flown)
                 if conditions is not None:
                     conditions = replace(conditions, velocity=flown, reason=reason)
@@ -1149,39 +1148,24 @@ def _mv_table(r: _Reader, raw) -> tuple[tuple[float, float], ...] | None:
     return tuple(out)
 
 
-def _temperature_text(value: float, system: U.System) -> str:
-    return f"{system('temperature', value):.1f} {system.label('temperature')}"
+def _both(value: float, kind: str) -> str:
+    """A quantity in a problem line, which is read before any unit system is chosen: SI, imperial beside."""
+    metric, imperial = U.System("metric"), U.System("imperial")
+    return f"{metric(kind, value):.1f} {metric.label(kind)} ({imperial(kind, value):.1f} {imperial.label(kind)})"
 
 
-def _velocity_text(value: float, system: U.System) -> str:
-    return f"{system('velocity', value):.1f} {system.label('velocity')}"
-
-
-def _sensitivity_text(powder: Powder, system: U.System) -> str:
-    if powder.relative:
-        return f"{powder.relative * 100 * 15:+.2f} %/15degC"
-    per = 5 / 9 if system.imperial else 1.0  # kelvin per degree shown
-    return (
-        f"{system('velocity', powder.sensitivity * per):+.2f} {system.label('velocity')}/{system.label('temperature')}"
-    )
-
-
-def _muzzle_velocity(
-    r: _Reader, powder: Powder, temperature: float, temperature_source: str, system: U.System
-) -> MuzzleVelocity | None:
-    """The muzzle velocity at a powder temperature (``powder``'s functions), stated with its reason."""
-    powder_text = f"powder {_temperature_text(temperature, system)} ({temperature_source})"
-    warning = ""
+def _muzzle_velocity(r: _Reader, powder: Powder, temperature: float, temperature_source: str) -> MuzzleVelocity | None:
+    """The muzzle velocity at a powder temperature (``powder``'s functions), with its reason as a ``Note``
+    (``output/notes.py`` writes it in the document's units)."""
+    warning = None
     if powder.table:
         v, inside = _powder.from_table(powder.table, temperature)
         (t0, _), (t1, _) = powder.table[0], powder.table[-1]
-        reason = f"interpolated in rifle.mv_table at {powder_text}"
+        code = "mv.table" if inside else "mv.table_extrapolated"
+        reason = note(code, ("rifle.mv_table",), temperature=temperature, source=temperature_source)
         if not inside:
-            reason = f"extrapolated from rifle.mv_table along its end segment at {powder_text}"
-            warning = (
-                f"the powder temperature {_temperature_text(temperature, system)} is outside rifle.mv_table "
-                f"({_temperature_text(t0, system)} to {_temperature_text(t1, system)}): the muzzle velocity "
-                f"{_velocity_text(v, system)} is extrapolated"
+            warning = note(
+                "mv.outside_table", ("rifle.mv_table",), temperature=temperature, low=t0, high=t1, velocity=v
             )
     elif powder.sensitivity or powder.relative:
         v = _powder.linear(
@@ -1191,28 +1175,29 @@ def _muzzle_velocity(
             sensitivity=powder.sensitivity,
             relative=powder.relative,
         )
-        reason = (
-            f"{_velocity_text(powder.reference_velocity, system)} at "
-            f"{_temperature_text(powder.reference_temperature, system)} (rifle.mv_temperature) with "
-            f"{_sensitivity_text(powder, system)} (rifle.powder_sensitivity) at {powder_text}"
+        reason = note(
+            "mv.sensitivity",
+            ("rifle.muzzle_velocity", "rifle.mv_temperature", "rifle.powder_sensitivity"),
+            reference_velocity=powder.reference_velocity,
+            reference_temperature=powder.reference_temperature,
+            sensitivity=powder.sensitivity,
+            relative=powder.relative,
+            temperature=temperature,
+            source=temperature_source,
         )
     else:
         v = powder.reference_velocity
-        flag = r.origins.get("rifle.muzzle_velocity")
-        reason = f"as given ({flag})" if flag else "as given (rifle.muzzle_velocity)"
-        reason += "; no powder sensitivity or mv_table"
-        if temperature_source not in ("the air temperature", "as now", "the zero's air temperature"):
-            warning = (
-                f"{temperature_source} is given, but without rifle.powder_sensitivity (and "
-                "rifle.mv_temperature) or rifle.mv_table the muzzle velocity does not depend on it"
-            )
+        origin = r.origins.get("rifle.muzzle_velocity") or "rifle.muzzle_velocity"
+        reason = note("mv.as_given", ("rifle.muzzle_velocity",), origin=origin)
+        if temperature_source not in SOURCES:
+            warning = note("mv.temperature_unused", ("rifle.powder_temperature",), source=temperature_source)
     lo, hi, text = BOUNDS["rifle.muzzle_velocity"]
     if not lo <= v <= hi:
         key = "rifle.mv_table" if powder.table else "rifle.powder_sensitivity"
         r.problem(
             key,
-            f"gives a muzzle velocity of {_velocity_text(v, system)} at {powder_text}, outside what "
-            f"coning models ({text})",
+            f"gives a muzzle velocity of {_both(v, 'velocity')} at powder {_both(temperature, 'temperature')} "
+            f"({temperature_source}), outside what coning models ({text})",
         )
         return None
     return MuzzleVelocity(velocity=v, powder_temperature=temperature, reason=reason, warning=warning)
@@ -1230,10 +1215,8 @@ def _model_velocity(powder: Powder, temperature: float) -> float:
     )
 
 
-def _trued_velocity(
-    truing: Truing, powder: Powder | None, now: MuzzleVelocity | None, system: U.System
-) -> tuple[float, str]:
-    """The muzzle velocity a trued profile flies, and why.
+def _trued_velocity(truing: Truing, powder: Powder | None, now: MuzzleVelocity | None) -> tuple[float, Note]:
+    """The muzzle velocity a trued profile flies, and why (a ``Note``).
 
     The trued value holds at the powder temperature of the truing (its observations' temperature, the powder
     taken to be at the air's). With a powder model (rifle.powder_sensitivity or rifle.mv_table) the model's
@@ -1249,16 +1232,16 @@ def _trued_velocity(
     ]
     temps = [t for t in temps if t is not None]
     if not modelled or now is None or not temps:
-        why = "trued ([truing] muzzle_velocity)"
-        if modelled and now is not None:
-            why += "; no truing temperature recorded, so the powder model is not applied on top of it"
-        return trued, why
+        code = "mv.trued_no_temperature" if modelled and now is not None else "mv.trued"
+        return trued, note(code, ("truing.muzzle_velocity",))
     t_truing = sum(temps) / len(temps)
     flown = trued + now.velocity - _model_velocity(powder, t_truing)
-    return flown, (
-        f"trued {_velocity_text(trued, system)} at powder {_temperature_text(t_truing, system)} "
-        f"([truing]), carried to powder {_temperature_text(now.powder_temperature, system)} by the "
-        "powder model"
+    return flown, note(
+        "mv.trued_carried",
+        ("truing.muzzle_velocity",),
+        trued_velocity=trued,
+        truing_temperature=t_truing,
+        temperature=now.powder_temperature,
     )
 
 
@@ -1285,9 +1268,7 @@ def _site(r: _Reader, st) -> Site:
     return Site(**values)
 
 
-def _zero(
-    r: _Reader, zt, air: Air | None, powder: Powder | None, current: MuzzleVelocity | None, system: U.System
-) -> Zero | None:
+def _zero(r: _Reader, zt, air: Air | None, powder: Powder | None, current: MuzzleVelocity | None) -> Zero | None:
     """[zero]: the air, powder temperature and look angle of the zeroing, and the zero offset. Missing keys
     are the current conditions (the powder: the zero's air temperature when that is given)."""
     if zt is None:
@@ -1319,7 +1300,7 @@ def _zero(
         powder_t, source = zero_air.temperature, "the zero's air temperature"
     else:
         powder_t, source = current.powder_temperature, "as now"
-    mv = _muzzle_velocity(r, powder, powder_t, source, system)
+    mv = _muzzle_velocity(r, powder, powder_t, source)
     if mv is None:
         return None
     return Zero(air=zero_air, muzzle_velocity=mv, look_angle=look or 0.0, **offsets)

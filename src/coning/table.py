@@ -25,6 +25,7 @@ from . import solution as _sol
 from . import trajectory as _traj
 from .errors import AeroInputError, InputError, SolverError
 from .model import Profile
+from .notes import Note
 from .records import dataclass
 
 DEFAULT_JUMP_METHOD = "mccoy"  # McCoy MEB Eq 12.98 with CLα: what the 6-DoF measures (docs/corrections.md)
@@ -72,7 +73,7 @@ class RangeTable:
     jump: Correction
     spin_drift: Correction
     sg: float | None = None
-    notes: tuple[str, ...] = field(default=())
+    notes: tuple[str | Note, ...] = field(default=())  # a Note where converted (output/notes.py writes it)
     sources: dict[str, str] = field(default_factory=dict)
     # (slant range, hold by the rifleman's rule, the table's hold), rad, at the last row of a sloped LOS
     rifleman_rule: tuple[float, float, float] | None = None
@@ -358,9 +359,9 @@ def rifleman_rule(sh: _traj.Shot, elevation: float, last: _traj.Row) -> tuple[fl
     return last.range, math.atan2(row.drop, horizontal), math.atan2(last.drop, last.range)
 
 
-def condition_notes(profile: Profile, lowest_mach: float | None = None) -> tuple[str, ...]:
-    """What the table says about the shooting conditions it applied (no units: the views render those and
-    the rifleman's-rule comparison, ``RangeTable.rifleman_rule``)."""
+def condition_notes(profile: Profile, lowest_mach: float | None = None) -> tuple[str | Note, ...]:
+    """What the table says about the shooting conditions it applied (no units: the views render those, the
+    muzzle velocity's warnings, ``Note``s, included, and the rifleman's-rule comparison, ``RangeTable.rifleman_rule``)."""
     notes = []  # a custom drag table's ends: solution.drag_coverage, checked (and said) by build
     site = profile.site
     if site.latitude is not None and site.azimuth is None:
@@ -372,6 +373,6 @@ def condition_notes(profile: Profile, lowest_mach: float | None = None) -> tuple
     elif site.azimuth is not None and site.latitude is None:
         notes.append("Earth's rotation not applied: the azimuth of fire needs the latitude ([site] latitude)")
     for mv in (profile.conditions, profile.zero.muzzle_velocity if profile.zero else None):
-        if mv is not None and mv.warning:
+        if mv is not None and mv.warning is not None:
             notes.append(mv.warning)
     return tuple(notes)

@@ -20,6 +20,7 @@ from ..constants import BC_UNIT
 from ..records import dataclass
 from ..table import RangeTable
 from ..trajectory import TRANSONIC_MACH, RangeNotReached
+from .notes import texts as note_texts
 from .views import Out, condition_lines, mil, moa
 
 SIZES = ("page", "index")
@@ -297,7 +298,7 @@ def layout(
         notes.append(
             "The profile's wind zones are not on the card: each column is one full-value wind along the whole range."
         )
-    notes += list(base.notes)
+    notes += note_texts(base.notes, out)
     from .truing_view import summary
 
     trued = summary(p, out)

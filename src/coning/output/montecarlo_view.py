@@ -49,6 +49,7 @@ def view(result, prof, out, raw_target: str = ""):
     as the shooter holds them, and lengths at the target beside them."""
     from .. import montecarlo as M
     from .. import units as U
+    from .notes import texts as note_texts
     from .render import CORE, LABEL, Column, Tabular, clean, fixed
     from .views import conditions, conditions_text, mil, moa
 
@@ -153,7 +154,7 @@ def view(result, prof, out, raw_target: str = ""):
             f"each source alone: the first {result.source_shots:,} shots of the same draws; share = its "
             "variance (vertical + horizontal) over the sum for all sources alone"
         )
-    foot += [n for n in p.notes if n not in foot]
+    foot += [n for n in note_texts(p.notes, out) if n not in foot]
     from .truing_view import summary, summary_doc
 
     trued = summary(prof, out)

@@ -11,6 +11,7 @@ from typing import BinaryIO
 
 from ..records import dataclass
 from ..table import RangeTable
+from .notes import texts as note_texts
 from .views import Out, wind_reading
 
 FORMATS = ("png", "pdf", "svg")
@@ -117,7 +118,9 @@ def draw(rt: RangeTable, out: Out, fh: BinaryIO, fmt: str = "png", *, dpi: int =
         f"zero {out('range', rf.zero_range):.0f} {ru}, {wind}",
         fontsize=10,
     )
-    held = [n for n in rt.notes if "extrapolate" in n]  # a held custom drag table is said on the picture too
+    held = [
+        n for n in note_texts(rt.notes, out) if "extrapolate" in n
+    ]  # a held custom drag table is said on the picture too
     if held:
         fig.text(0.5, 0.005, held[0], ha="center", va="bottom", fontsize=7, wrap=True)
     meta = {"Title": f"Trajectory: {p.name}", "Creator": "coning"} if fmt == "pdf" else None

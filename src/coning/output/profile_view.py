@@ -6,6 +6,7 @@ import math
 
 from ..constants import BC_UNIT
 from ..profile_write import has as _has
+from .notes import text as note_text
 
 # --- profile show -----------------------------------------------------------------------------
 
@@ -124,7 +125,7 @@ def show(prof, view, flags: dict[str, str]):
         own_mv,
         view.unit("velocity"),
         "velocity",
-        source=f"derived: {mv.reason}" if modelled and mv else None,
+        source=f"derived: {note_text(mv.reason, view)}" if modelled and mv else None,
     )
     qty("rifle.twist", rf.twist, view.unit("small"), "length")
     add("rifle.twist (calibers)", num(rf.twist / b.diameter, 4), "cal/turn", "derived")
@@ -193,7 +194,7 @@ def show(prof, view, flags: dict[str, str]):
             z.muzzle_velocity.velocity,
             view.unit("velocity"),
             "velocity",
-            source=f"derived: {z.muzzle_velocity.reason}",
+            source=f"derived: {note_text(z.muzzle_velocity.reason, view)}",
         )
         add("zero.look_angle", num(math.degrees(z.look_angle)), "deg")
         qty("zero.offset_up", z.offset_up, view.unit("drop"), "length")

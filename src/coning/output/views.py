@@ -10,6 +10,8 @@ import math
 
 from .. import units as U
 from ..jump import ESTABLISHMENT_DISTANCE
+from .notes import text as note_text
+from .notes import texts as note_texts
 from .render import CORE, LABEL, Column, Tabular, clean, fixed, json_rows
 
 Out = U.System  # the user's unit system; the one table of units is units.KINDS
@@ -75,7 +77,8 @@ def conditions(profile, out: Out) -> dict:
         out.key("temperature", "powder_temperature"): clean(out("temperature", mv.powder_temperature), 2)
         if mv
         else None,
-        "muzzle_velocity_reason": mv.reason if mv else "as given",
+        "muzzle_velocity_reason": note_text(mv.reason, out) if mv else "as given",
+        "muzzle_velocity_reason_code": mv.reason.code if mv else "mv.as_given",
         "latitude_deg": _degrees(profile.site.latitude),
         "azimuth_deg": _degrees(profile.site.azimuth),
         "cant_deg": _degrees(profile.shot.cant),
@@ -98,7 +101,8 @@ def conditions(profile, out: Out) -> dict:
                 out("temperature", z.muzzle_velocity.powder_temperature), 2
             ),
             out.key("velocity", "muzzle_velocity"): clean(out("velocity", z.muzzle_velocity.velocity), 2),
-            "muzzle_velocity_reason": z.muzzle_velocity.reason,
+            "muzzle_velocity_reason": note_text(z.muzzle_velocity.reason, out),
+            "muzzle_velocity_reason_code": z.muzzle_velocity.reason.code,
             "look_angle_deg": _degrees(z.look_angle),
             out.key("drop", "offset_up"): clean(out("drop", z.offset_up), 3),
             out.key("drop", "offset_right"): clean(out("drop", z.offset_right), 3),
@@ -127,10 +131,11 @@ def condition_lines(rt, out: Out) -> list[str]:
     if mv is not None and (
         p.rifle.powder is not None
         and (p.rifle.powder.table or p.rifle.powder.sensitivity or p.rifle.powder.relative)
-        or mv.warning
+        or mv.warning is not None
     ):
         lines.append(
-            f"muzzle velocity {out('velocity', p.rifle.muzzle_velocity):.1f} {out.unit('velocity')}: {mv.reason}"
+            f"muzzle velocity {out('velocity', p.rifle.muzzle_velocity):.1f} {out.unit('velocity')}: "
+            f"{note_text(mv.reason, out)}"
         )
     site = p.site
     if site.latitude is not None and last is not None:
@@ -328,7 +333,7 @@ def range_table(rt, out: Out) -> tuple[Tabular, dict]:
             f"aerodynamics: Sg {rt.sg:.3f} by {src['sg']}; CLα {src['cl_alpha']}; CMα {src['cm_alpha']}; Iy {src['iy']}"
         )
     foot += condition_lines(rt, out)
-    foot += list(rt.notes)
+    foot += note_texts(rt.notes, out)
     if p.truing is not None:
         from .truing_view import summary
 
@@ -372,7 +377,7 @@ def range_table(rt, out: Out) -> tuple[Tabular, dict]:
             for e in rt.events
         ],
         "rows": json_rows(tab),
-        "notes": list(rt.notes),
+        "notes": note_texts(rt.notes, out),
     }
     if p.truing is not None:
         from .truing_view import summary_doc
