@@ -137,7 +137,12 @@ def show(prof, view, flags: dict[str, str]):
             add("rifle.mv_table", f"{len(pw.table)} rows", "")
         else:
             qty("rifle.mv_temperature", pw.reference_temperature, view.unit("temperature"), "temperature")
-            add("rifle.powder_sensitivity", raw.get("rifle", {}).get("powder_sensitivity", ""))
+            if pw.relative:  # in the document's units, as every other quantity here (not the profile's text)
+                add("rifle.powder_sensitivity", num(pw.relative * 100 * 15), "%/15degC")
+            else:
+                per = view("temperature", 1.0) - view("temperature", 0.0)  # degrees shown per kelvin
+                unit = f"{view.unit('velocity')}/{view.label('temperature')}"
+                add("rifle.powder_sensitivity", num(view("velocity", pw.sensitivity) / per), unit)
         qty(
             "rifle.powder_temperature",
             mv.powder_temperature,
