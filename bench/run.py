@@ -171,7 +171,8 @@ def cli_environments() -> dict[str, dict]:
     base = dict(os.environ, XDG_CONFIG_HOME=_scratch("coning-bench-config-"))
     warm = {k: v for k, v in base.items() if k != "PYTHONDONTWRITEBYTECODE"}
     warm["PYTHONPYCACHEPREFIX"] = _scratch("coning-bench-pyc-")
-    envs = {"warm": warm}
+    # the same, with records.py's fast dataclass path off: what records.py saves (docs/architecture.md)
+    envs = {"warm": warm, "std dataclasses": dict(warm, CONING_STD_DATACLASSES="1")}
     if os.environ.get("PYTHONDONTWRITEBYTECODE"):
         envs["as run here"] = base
     return envs
@@ -465,12 +466,17 @@ def print_report(res: dict) -> None:
         print(f"  {'coning batch (numpy)':38} {b['coning_us_per_shot']:9.2f}")
         for name, us in b["peers_looping_us_per_shot"].items():
             print(f"  {name + ' (loop)':38} {us:9.1f} {us / b['coning_us_per_shot']:11.0f}x")
-    modes = [m for m in ("warm", "as run here") if m in next(iter(res["cli"].values()))]
+    modes = [m for m in ("warm", "std dataclasses", "as run here") if m in next(iter(res["cli"].values()))]
     runs = next(iter(res["cli"].values()))["runs"]
     print(
         f"\nstart-up, end to end (median of {runs} round-robin runs, ms; warm = bytecode cached, as after pip "
         "install"
-        + ("; as run here = PYTHONDONTWRITEBYTECODE=1, coning compiled at every start" if len(modes) > 1 else "")
+        + "; std dataclasses = warm with CONING_STD_DATACLASSES=1, records.py's saving"
+        + (
+            "; as run here = PYTHONDONTWRITEBYTECODE=1, coning compiled at every start"
+            if "as run here" in modes
+            else ""
+        )
         + "; CPU = the process's user + system time, warm)"
     )
     print(f"  {'command':38}" + "".join(f" {m:>12}" for m in modes) + f" {'CPU':>8} {'/ typer':>8}")
@@ -485,6 +491,10 @@ def print_report(res: dict) -> None:
         )
     for label in RATIOS:
         v = res["cli"][label]
+        if "std dataclasses" in v:
+            print(
+                f"  {label}: records.py saves {v['std dataclasses'] - v['warm']:.1f} ms of {v['std dataclasses']:.1f}"
+            )
         print(
             f"  {label}: {v['ratio_to_import_typer']:.2f}x `{TYPER}` (median of the per-round ratios "
             f"{v['median_paired_ratio']:.2f}x; CPU time {v['cpu_ratio_to_import_typer']:.2f}x)"

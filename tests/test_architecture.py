@@ -24,12 +24,15 @@ def _lint_imports(cwd: Path) -> subprocess.CompletedProcess:
 
 
 @pytest.mark.skipif(not LINT_IMPORTS.exists(), reason="import-linter is not installed (the test extra)")
-def test_layer_contracts_hold_and_catch_a_core_module_importing_the_parser(tmp_path):
+def test_layer_contracts_hold_and_catch_an_import_running_back_up(tmp_path):
     kept = _lint_imports(ROOT)
     assert kept.returncode == 0, kept.stdout[-2000:]
     # a copy of the package where a physics module imports the TOML parser, and one where a view imports the CLI
     for module, line in (
         ("stability.py", "from . import profile as _oops  # noqa\n"),
+        ("sixdof/validation.py", "from .. import solution as _oops  # noqa\n"),
+        ("drift.py", "from . import table as _oops  # noqa\n"),
+        ("table.py", "from .output import views as _oops  # noqa\n"),
         ("output/views.py", "from ..cli import common as _oops  # noqa\n"),
     ):
         work = tmp_path / module.replace("/", "_")

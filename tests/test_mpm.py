@@ -5,8 +5,7 @@ from dataclasses import replace
 
 import pytest
 
-from coning import aero, drift, mpm, profile, solution, stability, trajectory
-from coning import sixdof as X
+from coning import aero, drift, mpm, profile, simulation, solution, stability, trajectory
 from coning.units import FOOT, INCH, YARD
 
 PRODAS_M118_1000 = 9.54  # in, the 6-DoF (PRODAS) spin drift of M118LR at 1000 yd quoted in the paper
@@ -82,7 +81,7 @@ def test_m118lr_spin_drift_against_prodas(m118_flight):
 
 def test_m118lr_spin_drift_against_the_6dof(m118, m118_flight):
     """The same bullet, aerodynamic model, drag and air in the rigid-body 6-DoF (``coning simulate``)."""
-    v = X.validate(replace(m118, wind=replace(m118.wind, speed=0.0)), to_range=1000 * YARD)
+    v = simulation.validate(replace(m118, wind=replace(m118.wind, speed=0.0)), to_range=1000 * YARD)
     sd, six = m118_flight.rows[-1].windage / INCH, v.spin_drift / INCH
     gap = sd / six - 1
     assert abs(gap) < 0.03, f"MPM {sd:.3f} in vs 6-DoF {six:.3f} in at 1000 yd ({gap:+.2%})"

@@ -240,3 +240,37 @@ def test_a_default_before_a_required_field_is_refused_as_by_dataclasses():
             class Wrong:
                 a: int = 0
                 b: int
+
+
+def test_the_standard_dataclass_fallback_gives_the_same_documents():
+    """CONING_STD_DATACLASSES=1 turns the fast path off (docs/architecture.md): coning then runs on
+    ``dataclasses.dataclass`` alone, and a table, a card and a Monte Carlo run print the same documents."""
+    import os
+    import subprocess
+    import sys
+
+    script = (
+        "import contextlib, io, sys\n"
+        "from coning import cli, records\n"
+        "print(records._FAST)\n"
+        "for args in (['table', '-f', 'json'], ['card', 'm118lr-175', '-f', 'json'],\n"
+        "             ['montecarlo', '--seed', '1', '--shots', '500', '--range', '600yd', '--mv-sd', '10', '-f', 'json']):\n"
+        "    buf = io.StringIO()\n"
+        "    with contextlib.redirect_stdout(buf):\n"
+        "        code = cli.main(args)\n"
+        "    print(code, buf.getvalue())\n"
+    )
+
+    def run(flag: str) -> tuple[str, str]:
+        env = dict(os.environ, CONING_STD_DATACLASSES=flag)
+        p = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, env=env, timeout=120)
+        assert p.returncode == 0, p.stderr[-2000:]
+        fast, _, docs = p.stdout.partition("\n")
+        return fast, docs
+
+    fast_flag, fast_docs = run("0")
+    std_flag, std_docs = run("1")
+    assert std_flag == "False", "CONING_STD_DATACLASSES=1 must turn the fast path off"
+    assert fast_flag == str(records._FAST)
+    assert '"schema": "coning.table"' in std_docs and '"schema": "coning.montecarlo"' in std_docs
+    assert std_docs == fast_docs

@@ -6,7 +6,7 @@ import math
 import numpy as np
 import pytest
 
-from coning import aero, profile, solution
+from coning import aero, profile, simulation, solution
 from coning import sixdof as X
 from coning import trajectory as T
 from coning.errors import ConingError
@@ -23,7 +23,7 @@ def _still_air(x, y):
 @pytest.fixture(scope="module")
 def paper_run():
     """The paper's bullet (McCoy's table) in its profile's 10 mph from the left, 0.2 s: run once."""
-    return X.validate(profile.load(None), duration=0.2)
+    return simulation.validate(profile.load(None), duration=0.2)
 
 
 # --- sanity ------------------------------------------------------------------------------------
@@ -186,7 +186,7 @@ def test_crosswind_jump(paper_run):
 
 def test_jump_reverses_with_wind_side(paper_run):
     p = profile.load(None, {"wind.from": ("--wind-from", "3 oclock")})
-    v = X.validate(p, duration=0.2)
+    v = simulation.validate(p, duration=0.2)
     assert v.jump > 0
     assert v.jump == pytest.approx(-paper_run.jump, rel=0.02), (
         f"wind from the right {v.jump * 1e3:+.4f} mrad, from the left {paper_run.jump * 1e3:+.4f} mrad"
@@ -222,7 +222,7 @@ def test_spin_decay_matches_spin_damping(paper_run):
 
 def test_left_hand_twist_mirrors():
     p = profile.load(None, {"rifle.twist_direction": ("--twist-direction", "left")})
-    v = X.validate(p, duration=0.1)
+    v = simulation.validate(p, duration=0.1)
     assert v.epicycle.f1 < 0 and v.epicycle.f2 < 0, "LH twist: the modes turn anticlockwise"
     assert v.jump > 0, "LH twist, wind from the left: the jump is up"
     assert math.degrees(v.orbit.phase) == pytest.approx(180.0, abs=15.0)
@@ -231,12 +231,12 @@ def test_left_hand_twist_mirrors():
 def test_tumbling_bullet_stops_with_a_message():
     p = profile.load(None, {"rifle.twist": ("--twist", "20 in")})
     with pytest.raises(ConingError, match="unstable"):
-        X.validate(p, duration=0.05)
+        simulation.validate(p, duration=0.05)
 
 
 def test_duration_limit():
     with pytest.raises(X.SimulationError, match="at most"):
-        X.validate(profile.load(None), duration=10.0)
+        simulation.validate(profile.load(None), duration=10.0)
 
 
 def test_wind_zone_lookup():
@@ -253,7 +253,7 @@ def test_wind_change_downrange_jumps_like_a_muzzle_wind():
     """Calm at the muzzle, 10 mph from the left from 50 yd: the bullet meets a crosswind step mid-flight
     (the paper's wind-shift effect) and is deflected down; compared with the jump formulas at that state."""
     p = profile.load(None, {"wind.speed": ("--wind", "0 mph")})
-    v = X.validate(p, duration=0.25, wind_zones=[(50 * YARD, 10 * 0.44704, math.radians(270))])
+    v = simulation.validate(p, duration=0.25, wind_zones=[(50 * YARD, 10 * 0.44704, math.radians(270))])
     (shift,) = v.wind_shifts
     assert shift.range == pytest.approx(50 * YARD)
     assert shift.crosswind_change == pytest.approx(4.4704)

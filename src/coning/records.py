@@ -14,6 +14,7 @@ from __future__ import annotations
 import abc
 import builtins
 import dataclasses
+import os
 import sys
 import types
 import typing
@@ -23,7 +24,13 @@ _HANDLED = frozenset({"init", "repr", "eq", "frozen"})
 # The fast path relies on how dataclasses marks a field (``_FIELD``) and on annotations kept in the class
 # dictionary; Python 3.14 defers class annotations (PEP 649), so there and wherever the marker is missing the
 # standard decorator is used unchanged.
-_FAST = hasattr(dataclasses, "_FIELD") and sys.version_info < (3, 14)
+# CONING_STD_DATACLASSES=1 forces the standard decorator everywhere (the suite runs coning so, to show the
+# fallback gives the same results; docs/architecture.md).
+_FAST = (
+    hasattr(dataclasses, "_FIELD")
+    and sys.version_info < (3, 14)
+    and os.environ.get("CONING_STD_DATACLASSES", "") in ("", "0")
+)
 _HAS_FACTORY = object()  # the default of a parameter whose field has a default_factory
 
 

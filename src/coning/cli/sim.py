@@ -1,5 +1,5 @@
 """``coning simulate``: the 6-DoF check of the coning theory (issue 8). Parses, calls
-``sixdof.validate``, renders with ``simview``; numpy, scipy and matplotlib load only when it runs."""
+``simulation.validate``, renders with ``simview``; numpy, scipy and matplotlib load only when it runs."""
 
 from typing import Annotated, Optional
 
@@ -187,10 +187,10 @@ def register(app, profile_app) -> None:
         if len({x for x, _, _ in zones}) < len(zones):
             raise UsageProblem("--wind-zone: two zones start at the same range")
 
-        from .. import sixdof
+        from .. import simulation
         from ..output import simview
 
-        result = sixdof.validate(
+        result = simulation.validate(
             prof,
             duration=dur,
             to_range=reach,

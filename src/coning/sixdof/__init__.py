@@ -36,8 +36,9 @@ the spin axis are "aircraft-type" pitch (nose up +) and yaw (nose right +), comb
 Layers, each on SI numbers: the equations of motion and the integrator (``simulate``); measurements
 on a flight, the paper's method of study (``running_mean`` of Eq 1, ``fit_epicycle``, ``cg_orbit``,
 ``deflection_angle``, ``trim_late``); linear theory along a flight (``linear_theory``); and
-``validate``, which flies a profile's shot and sets each measurement beside its analytic value from
-``solution``/``stability``/``jump``/``drift`` (the library call behind ``coning simulate``). numpy and
+what ``coning simulate`` reports (``Validation``). The comparison itself, ``coning.simulation.validate``
+(a profile's shot flown and each measurement set beside its analytic value from ``solution``), is in the
+library: this package is physics core and imports nothing above it. numpy and
 scipy are imported here, so the CLI imports this module only inside the ``simulate`` command.
 """
 
@@ -81,4 +82,4 @@ from .measurement import (  # noqa: F401
     theory_along,
     trim_late,
 )
-from .validation import JUMP_LABELS, Validation, WindShift, launch_of, validate, wind_shifts  # noqa: F401
+from .validation import JUMP_LABELS, Validation, WindShift, launch_of, wind_shifts  # noqa: F401
