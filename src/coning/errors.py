@@ -18,8 +18,9 @@ class ConingError(Exception):
 
     ``key``: what the error is about, when it is one input (a profile key such as ``"rifle.twist"``, or the
     name of a library argument such as ``"out"``, which the CLI maps to its flag: ``cli/flags.py``);
-    ``values``: the facts of the error in SI (``{"path": ...}``), for a caller that words it itself. Both
-    are optional: ``ConingError("message")`` is as before."""
+    ``values``: the facts of the error (SI numbers, a path), for a caller that words it itself. Both are
+    optional: ``ConingError("message")`` is as before. ``about`` makes one whose message is the key and the
+    ``detail``, so that the CLI can put the flag in the key's place without reading the message."""
 
     code = "error"  # the machine-readable name of the error (`coning batch`)
     exit_code = 2
@@ -28,6 +29,15 @@ class ConingError(Exception):
         super().__init__(*args)
         self.key = key
         self.values = dict(values or {})
+        self.detail: str | None = None  # the message after the key (``about``)
+        self.sep = ": "  # between the key and the detail
+
+    @classmethod
+    def about(cls, key: str, detail: str, *, sep: str = ": ", **values):
+        """An error about one input: the message is ``key``, ``sep`` and ``detail``; ``values`` its facts."""
+        exc = cls(f"{key}{sep}{detail}", key=key, values=values)
+        exc.detail, exc.sep = detail, sep
+        return exc
 
 
 class InputError(ConingError):
@@ -63,7 +73,8 @@ class AeroInputError(InputError):
 
 
 class UsageProblem(InputError):
-    """A command-line value that cannot be used (raised by the CLI layer only)."""
+    """A command-line value that cannot be used (raised by the CLI layer only: the library raises
+    ``InputError.about(argument, ...)`` and the CLI names the flag)."""
 
     code = "usage"
 

@@ -5,6 +5,10 @@ never half of one: the data goes to a temporary file in the destination's direct
 is flushed and fsynced, and then takes the destination's name in one step
 (``os.link`` when the file must not be replaced, which fails if the name was taken in
 the meantime; ``os.replace`` with ``force``).
+
+``what`` names the file in messages: the library argument it came from (``"out"``, the default, ``"csv"``,
+``"plot"``) or ``"profile"``; errors carry it as their ``key`` (``ConingError.about``), and the CLI writes
+the option's name in its place (``cli/flags.py``). An existing file's error has ``values["exists"]``.
 """
 
 from __future__ import annotations
@@ -26,32 +30,40 @@ def _shown(p: Path) -> str:
     return text if len(text) <= 255 else f"{text[:60]}... ({len(text)} characters)"
 
 
-def _os_failure(flag: str, p: Path, exc: OSError, doing: str = "cannot write"):
+def _error(cls, what: str, detail: str, **values):
+    return cls.about(what, detail, sep=" ", **values)
+
+
+def _exists(what: str, shown: str) -> OutputError:
+    return _error(OutputError, what, f"{shown}: file exists", exists=True, path=shown)
+
+
+def _os_failure(what: str, p: Path, exc: OSError, doing: str = "cannot write"):
     """An OS error on an output path as one line naming it: an IOFailure for a full disk or a failing
     device, an OutputError for a path that cannot be used (too long, not allowed, read-only)."""
     reason = "the name is too long" if exc.errno == errno.ENAMETOOLONG else (exc.strerror or "input/output error")
     cls = IOFailure if exc.errno in _ENVIRONMENT else OutputError
-    return cls(f"{flag} {_shown(p)}: {doing}: {reason}")
+    return _error(cls, what, f"{_shown(p)}: {doing}: {reason}", path=_shown(p))
 
 
-def check_writable(path: str | os.PathLike, *, force: bool = False, flag: str = "--out") -> Path:
+def check_writable(path: str | os.PathLike, *, force: bool = False, what: str = "out") -> Path:
     """Fail early (before any work) when ``path`` exists and ``force`` is off, or its folder is missing."""
     p = Path(path)
     if not str(path).strip() or "\x00" in str(path):
-        raise OutputError(f"{flag} {str(path)!r}: not a file name")
+        raise _error(OutputError, what, f"{str(path)!r}: not a file name")
     try:
         if p.is_dir():
-            raise OutputError(f"{flag} {_shown(p)}: is a directory; give a file name")
+            raise _error(OutputError, what, f"{_shown(p)}: is a directory; give a file name")
         if p.exists() and not p.is_file():  # a device, a pipe or a socket is never replaced by a file
-            raise OutputError(f"{flag} {_shown(p)}: not a regular file (a device or a pipe); give a file name")
+            raise _error(OutputError, what, f"{_shown(p)}: not a regular file (a device or a pipe); give a file name")
         if p.exists() and not force:
-            raise OutputError(f"{flag} {_shown(p)}: file exists; add --force to replace it")
+            raise _exists(what, _shown(p))
         if not p.parent.is_dir():
-            raise OutputError(f"{flag} {_shown(p)}: folder {_shown(p.parent)} does not exist")
+            raise _error(OutputError, what, f"{_shown(p)}: folder {_shown(p.parent)} does not exist")
         if any(len(part.encode("utf-8", "replace")) > 255 for part in p.parts):
-            raise OutputError(f"{flag} {_shown(p)}: the name is too long for a file")
+            raise _error(OutputError, what, f"{_shown(p)}: the name is too long for a file")
     except OSError as exc:
-        raise _os_failure(flag, p, exc, "cannot use it") from None
+        raise _os_failure(what, p, exc, "cannot use it") from None
     return p
 
 
@@ -62,15 +74,17 @@ def is_folder(path: str | os.PathLike) -> bool:
         return False
 
 
-def make_folder(folder: str | os.PathLike, flag: str) -> Path:
+def make_folder(folder: str | os.PathLike, what: str) -> Path:
     """Create ``folder`` (and its parents) for a file about to be written; one line if that fails."""
     p = Path(folder)
     try:
         p.mkdir(parents=True, exist_ok=True)
     except (FileExistsError, NotADirectoryError):
-        raise OutputError(f"{flag}: cannot make the folder {_shown(p)}: a file of that name is in the way") from None
+        raise OutputError.about(
+            what, f"cannot make the folder {_shown(p)}: a file of that name is in the way"
+        ) from None
     except OSError as exc:
-        raise _os_failure(flag, p, exc, "cannot make the folder") from None
+        raise _os_failure(what, p, exc, "cannot make the folder") from None
     return p
 
 
@@ -95,7 +109,7 @@ def _fsync_dir(folder: Path) -> None:
 
 
 def write_atomic(
-    path: str | os.PathLike, writer: Callable[[BinaryIO], None], *, force: bool = False, flag: str = "--out"
+    path: str | os.PathLike, writer: Callable[[BinaryIO], None], *, force: bool = False, what: str = "out"
 ) -> Path:
     """Write a file by calling ``writer(binary_file)``; the destination changes only if it returns.
 
@@ -107,12 +121,12 @@ def write_atomic(
     dest = Path(path)
     if dest.is_symlink() and force:
         dest = Path(os.path.realpath(dest))  # replace the file the link points to, keep the link
-    check_writable(dest, force=force, flag=flag)
+    check_writable(dest, force=force, what=what)
     folder = dest.parent
     try:
         fd, tmp_name = tempfile.mkstemp(prefix=f".{dest.name[:100]}.", suffix=".tmp", dir=folder)
     except OSError as exc:
-        raise _os_failure(flag, dest, exc, f"cannot write in {_shown(folder)}") from None
+        raise _os_failure(what, dest, exc, f"cannot write in {_shown(folder)}") from None
     tmp = Path(tmp_name)
     try:
         with os.fdopen(fd, "wb") as fh:
@@ -124,31 +138,31 @@ def write_atomic(
         if force:
             os.replace(tmp, dest)
         else:
-            _link_new(tmp, dest, flag)
+            _link_new(tmp, dest, what)
         _fsync_dir(folder)
     except OSError as exc:
         _remove(tmp)
-        raise _os_failure(flag, dest, exc) from None
+        raise _os_failure(what, dest, exc) from None
     except BaseException:
         _remove(tmp)
         raise
     return dest
 
 
-def _link_new(tmp: Path, dest: Path, flag: str) -> None:
+def _link_new(tmp: Path, dest: Path, what: str) -> None:
     """Give ``tmp`` the name ``dest`` only if that name is free (no check-then-replace race)."""
     try:
         os.link(tmp, dest)
     except FileExistsError:
         _remove(tmp)
-        raise OutputError(f"{flag} {dest}: file exists; add --force to replace it") from None
+        raise _exists(what, str(dest)) from None
     except OSError as exc:
         if exc.errno not in (errno.EPERM, errno.ENOTSUP, errno.EOPNOTSUPP, errno.EXDEV, errno.EMLINK):
             raise
         # A filesystem without hard links (FAT, some network mounts): checked above, replace now.
         if dest.exists():
             _remove(tmp)
-            raise OutputError(f"{flag} {dest}: file exists; add --force to replace it") from None
+            raise _exists(what, str(dest)) from None
         os.replace(tmp, dest)
         return
     _remove(tmp)
@@ -163,7 +177,9 @@ def _remove(p: Path) -> None:
         pass
 
 
-def write_text(path: str | os.PathLike, text: str, *, force: bool = False, flag: str = "--out") -> Path:
-    """:func:`write_atomic` for UTF-8 text."""
+def write_text(
+    path: str | os.PathLike, text: str, *, force: bool = False, what: str = "out", flag: str | None = None
+) -> Path:
+    """:func:`write_atomic` for UTF-8 text. ``flag``: the former name of ``what`` (truing.py's callers)."""
     data = text.encode("utf-8")
-    return write_atomic(path, lambda fh: fh.write(data), force=force, flag=flag)
+    return write_atomic(path, lambda fh: fh.write(data), force=force, what=flag if flag is not None else what)

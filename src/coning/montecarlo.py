@@ -125,34 +125,34 @@ class Target:
 
 
 def check(distance: float, shots: int, unc: Uncertainty, target: Target, profile: Profile) -> None:
-    """Refuse inputs the model cannot represent; messages name the quantity (the CLI adds the flag)."""
+    """Refuse inputs the model cannot represent: ``InputError.about`` the quantity (``key``; the CLI names the flag)."""
     if not distance > _jump.ESTABLISHMENT_DISTANCE:
-        raise InputError(f"distance: the target must be beyond {_jump.ESTABLISHMENT_DISTANCE:.3f} m")
+        raise InputError.about("distance", f"the target must be beyond {_jump.ESTABLISHMENT_DISTANCE:.3f} m")
     if shots < 1:
-        raise InputError("shots: expected at least 1")
+        raise InputError.about("shots", "expected at least 1")
     for name in _FIELD.values():
         v = getattr(unc, name)
         if not (math.isfinite(v) and v >= 0):
-            raise InputError(f"{name}: a standard deviation must be a finite number >= 0")
+            raise InputError.about(name, "a standard deviation must be a finite number >= 0")
     for name, sds in (("wind_speed", unc.zone_wind_speed), ("wind_direction", unc.zone_wind_direction)):
         if len(sds) > len(profile.wind.zones):
-            raise InputError(f"{name}: {len(sds)} zone SDs for {len(profile.wind.zones)} wind zones")
+            raise InputError.about(name, f"{len(sds)} zone SDs for {len(profile.wind.zones)} wind zones")
         if not all(v is None or (math.isfinite(v) and v >= 0) for v in sds):
-            raise InputError(f"{name}: a zone's standard deviation must be a finite number >= 0")
+            raise InputError.about(name, "a zone's standard deviation must be a finite number >= 0")
     if unc.muzzle_velocity > 0.1 * profile.rifle.muzzle_velocity:
-        raise InputError("muzzle_velocity: an SD over 10 % of the muzzle velocity is not a velocity spread")
+        raise InputError.about("muzzle_velocity", "an SD over 10 % of the muzzle velocity is not a velocity spread")
     if unc.bc > 0.15:
-        raise InputError("bc: an SD over 15 % of the BC is not a BC uncertainty")
+        raise InputError.about("bc", "an SD over 15 % of the BC is not a BC uncertainty")
     if unc.range > 0.2 * distance:
-        raise InputError("range: an SD over 20 % of the range is not a range estimate")
+        raise InputError.about("range", "an SD over 20 % of the range is not a range estimate")
     if unc.aim > 0.05:
-        raise InputError("aim: an SD over 50 mrad is not an aiming error")
+        raise InputError.about("aim", "an SD over 50 mrad is not an aiming error")
     if unc.spread("wind") > 50.0:
-        raise InputError("wind_speed: an SD over 50 m/s (112 mph) is not a wind reading")
+        raise InputError.about("wind_speed", "an SD over 50 m/s (112 mph) is not a wind reading")
     if unc.spread("wind_dir") > math.pi:
-        raise InputError("wind_direction: an SD over 180 deg is not a wind direction")
+        raise InputError.about("wind_direction", "an SD over 180 deg is not a wind direction")
     if not (target.width > 0 and target.height > 0 and math.isfinite(target.width * target.height)):
-        raise InputError("target: width and height must be positive")
+        raise InputError.about("target", "width and height must be positive")
 
 
 # --- the shot model ---------------------------------------------------------------------------

@@ -52,11 +52,12 @@ MAX_NAME = 100  # characters in a profile name (a file name is at most 255 bytes
 
 def check_name(name: str) -> None:
     if len(name) > MAX_NAME:
-        raise UsageProblem(f"NAME ({len(name)} characters): a profile name is at most {MAX_NAME} characters")
+        raise UsageProblem.about(
+            "name", f"({len(name)} characters): a profile name is at most {MAX_NAME} characters", sep=" "
+        )
     if name.endswith(".toml") or not _NAME.match(name):
-        raise UsageProblem(
-            f"NAME {name!r}: use letters, digits, '.', '_' and '-' (no .toml, no folder); "
-            "to write somewhere else give --out FILE"
+        raise UsageProblem.about(
+            "name", f"{name!r}: use letters, digits, '.', '_' and '-' (no .toml, no folder)", sep=" ", hint="out"
         )
 
 
@@ -86,7 +87,7 @@ def _unset(data: dict, dotted: str, source: str) -> None:
     for part in parents:
         cur = cur.get(part) if isinstance(cur, dict) else None
     if not isinstance(cur, dict) or last not in cur:
-        raise UsageProblem(f"--unset {dotted}: no such key in {source}")
+        raise UsageProblem.about("unset", f"{dotted}: no such key in {source}", sep=" ")
     del cur[last]
 
 
@@ -184,9 +185,9 @@ def new_profile(
         key, sep, value = item.partition("=")
         key = key.strip()
         if not sep or not key:
-            raise UsageProblem(f"--set {item!r}: expected KEY=VALUE, e.g. --set 'rifle.zero_range=100 yd'")
+            raise UsageProblem.about("set", f"{item!r}: expected KEY=VALUE", sep=" ", hint="set_form")
         if key == "name":
-            raise UsageProblem("--set name: the name is the NAME argument")
+            raise UsageProblem.about("set", "name: the name is the NAME argument", sep=" ")
         pairs.append((key, _toml_value(value.strip())))
     table_units = next((v for k, v in pairs if k == "table.units"), None)
     if table_units is None and isinstance(data.get("table"), dict):
@@ -246,10 +247,10 @@ def new_profile(
     unread: list[str] = []
     if bullet is not None:
         if "length" not in data["bullet"]:
-            raise UsageProblem(
-                f"bullet.length: the bullet library has no lengths; measure "
-                f"{bullet.get('name', 'the bullet')} and give it with --set 'bullet.length=1.240 in' "
-                "(the stability factor Sg, and with it spin drift and the twist check, needs it)"
+            raise UsageProblem.about(
+                "bullet.length",
+                f"the bullet library has no lengths; measure {bullet.get('name', 'the bullet')} and give it",
+                hint="set_length",
             )
         data, pending, unread = for_this_parser(data)
     if from_ is None:
@@ -282,7 +283,7 @@ def new_profile(
     try:
         out_text = document_text([line[2:] for line in header.splitlines()], data, pending)
     except (TypeError, ValueError) as exc:
-        raise UsageProblem(f"--set: a value cannot be written as TOML: {exc}") from None
+        raise UsageProblem.about("set", f"a value cannot be written as TOML: {exc}") from None
     written = _parse_all(tomllib.loads(out_text), source, origins)
     if profile_values(written) != profile_values(prof):
         raise RenderError("the written profile would not load back to the same values; nothing written")

@@ -210,7 +210,9 @@ def failure(exc: Exception) -> tuple[str, str, int]:
     if isinstance(exc, RangeNotReached):
         return exc.code, _not_reached(exc), exc.exit_code
     if isinstance(exc, ConingError):
-        return exc.code, str(exc), exc.exit_code
+        from .flags import message
+
+        return exc.code, message(exc), exc.exit_code
     ctx = getattr(exc, "ctx", None)  # a usage error found by the parser
     hint = f" (see '{ctx.command_path} --help')" if ctx is not None else ""
     return "usage", exc.format_message() + hint, 2

@@ -21,6 +21,7 @@ from .. import units as U
 from ..errors import InputError, ProfileError, UsageProblem
 from ..profile import MAX_RANGE
 from ..records import dataclass
+from .flags import COLUMN_HINTS
 
 PROGRESS_DELAY_ENV = "CONING_PROGRESS_DELAY"  # seconds a command runs before it shows progress (default 1)
 
@@ -414,7 +415,7 @@ def emit(tabs, fmt, doc, columns: Optional[str] = None):
         raise UsageProblem(f"--columns: {exc}") from None
     if fmt == "json":
         doc = document(doc if doc is not None else {"rows": render.json_rows(tabs[0])})
-    text = render.emit(tabs, fmt, doc, columns=columns, quiet=quiet())
+    text = render.emit(tabs, fmt, doc, columns=columns, quiet=quiet(), hints=COLUMN_HINTS)
     if text is not None:
         sys.stdout.write(text)
 

@@ -52,11 +52,11 @@ def register(app, profile_app) -> None:
         name = name or _name_from(file)
         profile_write.check_name(name)
         dest = Path(out) if out else P.user_dir() / f"{name}.toml"
-        flag = "--out" if out else "profile"
+        what = "out" if out else "profile"
         if out:
             check_extension(out, "toml", "--out", None)
         if out or files.is_folder(dest.parent):
-            files.check_writable(dest, force=force, flag=flag)
+            files.check_writable(dest, force=force, what=what)
         try:
             raw = file.read_bytes()
         except FileNotFoundError:
@@ -68,7 +68,7 @@ def register(app, profile_app) -> None:
         result = profile_write.import_a7p(raw, str(file))
         if not out:
             files.make_folder(dest.parent, "profile")
-        files.write_text(dest, result.text, force=force, flag=flag)
+        files.write_text(dest, result.text, force=force, what=what)
         note(f"wrote {dest}")  # every "wrote PATH" goes to stderr
         for w in result.warnings:
             note(f"note: {w}")

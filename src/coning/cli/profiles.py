@@ -142,9 +142,9 @@ def register(app, profile_app) -> None:
         if out:
             check_extension(out, "toml", "--out", None)
         dest = Path(out) if out else P.user_dir() / f"{name}.toml"
-        flag = "--out" if out else "profile"
+        what = "out" if out else "profile"
         if out or files.is_folder(dest.parent):
-            files.check_writable(dest, force=force, flag=flag)  # before any work
+            files.check_writable(dest, force=force, what=what)  # before any work
         keys, bullet_notes = None, []
         if bullet is not None:
             from .interop import bullet_keys
@@ -158,7 +158,7 @@ def register(app, profile_app) -> None:
             raise typer.Exit(2) from None
         if not out:
             files.make_folder(dest.parent, "profile")
-        files.write_text(dest, result.text, force=force, flag=flag)
+        files.write_text(dest, result.text, force=force, what=what)
         note(f"wrote {dest}")
         for w in [*bullet_notes, *result.warnings]:
             note(f"note: {w}")

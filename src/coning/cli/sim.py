@@ -169,10 +169,10 @@ def register(app, profile_app) -> None:
                 raise UsageProblem(f"{flag} '': give a file name")
         if csv_file:
             check_extension(csv_file, "csv", "--csv", None)
-            files.check_writable(csv_file, force=force, flag="--csv")
+            files.check_writable(csv_file, force=force, what="csv")
         if plot_file:
             check_extension(plot_file, "png", "--plot", None)
-            files.check_writable(plot_file, force=force, flag="--plot")
+            files.check_writable(plot_file, force=force, what="plot")
             try:
                 import matplotlib  # noqa: F401  (only to fail before a long run)
             except ImportError:
@@ -216,11 +216,11 @@ def register(app, profile_app) -> None:
             doc["notes"].append(unflown)
         if csv_file:
             text = render.to_csv(simview.series(result, out))
-            files.write_text(csv_file, text, force=force, flag="--csv")
+            files.write_text(csv_file, text, force=force, what="csv")
             tabs[0].footer.append(f"time series written to {csv_file}")
             doc["csv"] = str(csv_file)
         if plot_file:
-            files.write_atomic(plot_file, lambda fh: simview.draw(result, out, fh), force=force, flag="--plot")
+            files.write_atomic(plot_file, lambda fh: simview.draw(result, out, fh), force=force, what="plot")
             tabs[0].footer.append(f"plot written to {plot_file}")
             doc["plot"] = str(plot_file)
         emit(tabs, fmt, doc, columns)

@@ -315,9 +315,8 @@ def register(app, profile_app) -> None:
             unc = dataclasses.replace(unc, correlated=True)
         try:
             M.check(distance, shots, unc, tgt, prof)
-        except InputError as exc:
-            key, _, why = str(exc).partition(": ")
-            raise UsageProblem(f"{_CHECK_FLAGS.get(key, '--' + key)}: {why}") from None
+        except InputError as exc:  # about one quantity (its key): the message with the quantity's flag
+            raise UsageProblem(f"{_CHECK_FLAGS[exc.key]}: {exc.detail}") from None
         problem = M.prepare(prof, distance, unc, tgt, **corrections)
         seed_used = M.new_seed() if seed is None else seed
         bar = _Bar(_progress_wanted())

@@ -353,21 +353,25 @@ def _headers(lay: Layout) -> list[list[str]]:
     return [[""] * (height - len(h)) + list(h) for h in lay.headers]
 
 
-def _notes(tab: Tabular, lay: Layout, wanted: list[str] | None, width: int | None) -> tuple[list[str], list[str]]:
-    """(lines kept under --quiet, footer lines) about the columns this layout does not show."""
+# How a reader chooses columns, in the caller's words (the CLI gives its flags: cli/flags.COLUMN_HINTS):
+# (after "left out to fit N columns: ...; widen the terminal, ", inside "more columns: ... (...)").
+COLUMN_HINTS = (
+    "choose fewer, or use the csv or json format (every column)",
+    "all of them, or a list; csv and json carry every column",
+)
+
+
+def _notes(
+    tab: Tabular, lay: Layout, wanted: list[str] | None, width: int | None, hints: tuple[str, str] = COLUMN_HINTS
+) -> tuple[list[str], list[str]]:
+    """(lines kept under the quiet mode, footer lines) about the columns this layout does not show."""
     keep: list[str] = []
     foot: list[str] = []
     if lay.left_out:
         names = ", ".join(c.key for c in lay.left_out)
-        keep.append(
-            f"left out to fit {width} columns: {names}; widen the terminal, choose fewer with "
-            "--columns, or use --format csv or json (every column)"
-        )
+        keep.append(f"left out to fit {width} columns: {names}; widen the terminal, {hints[0]}")
     if lay.extras and wanted is None and not tab.quiet:
-        foot.append(
-            f"more columns: {', '.join(c.key for c in lay.extras)} (--columns all, or a list; "
-            "--format csv and json carry every column)"
-        )
+        foot.append(f"more columns: {', '.join(c.key for c in lay.extras)} ({hints[1]})")
     return keep, foot
 
 
@@ -400,10 +404,15 @@ def _plain_table(tab: Tabular, lay: Layout) -> list[str]:
     return out
 
 
-def to_plain(tab: Tabular, width: int | None = PIPE_WIDTH, wanted: list[str] | None = None) -> str:
+def to_plain(
+    tab: Tabular,
+    width: int | None = PIPE_WIDTH,
+    wanted: list[str] | None = None,
+    hints: tuple[str, str] = COLUMN_HINTS,
+) -> str:
     """Aligned text with no colour and no box drawing: for pipes, files and NO_COLOR terminals."""
     lay = layout(tab, width, wanted, PLAIN_GAP)
-    keep, foot = _notes(tab, lay, wanted, width)
+    keep, foot = _notes(tab, lay, wanted, width, hints)
     text_width = width or PIPE_WIDTH  # notes wrap at 80 beside a table of chosen columns of any width
     head = wrap_lines(([tab.title] if tab.title else []) + tab.subtitle + tab.essential + keep, text_width)
     out = head + ([""] if head and tab.columns else []) + (_plain_table(tab, lay) if tab.columns else [])
@@ -454,7 +463,12 @@ def terminal_width(stream=None) -> int | None:
     return shutil.get_terminal_size((PIPE_WIDTH, 24)).columns
 
 
-def print_rich(tabs: list[Tabular], wanted: list[str] | None = None, width: int | None = None) -> None:
+def print_rich(
+    tabs: list[Tabular],
+    wanted: list[str] | None = None,
+    width: int | None = None,
+    hints: tuple[str, str] = COLUMN_HINTS,
+) -> None:
     from rich import box
     from rich.console import Console
     from rich.table import Table
@@ -464,7 +478,7 @@ def print_rich(tabs: list[Tabular], wanted: list[str] | None = None, width: int 
     width = console.width
     for n, tab in enumerate(tabs):  # Text, not str: "[bullet.aero]" is data here, not rich markup
         lay = layout(tab, width, wanted, RICH_GAP)
-        keep, foot = _notes(tab, lay, wanted, width)
+        keep, foot = _notes(tab, lay, wanted, width, hints)
         t = Table(
             box=box.MINIMAL_HEAVY_HEAD,
             show_edge=False,
@@ -508,11 +522,13 @@ def emit(
     out=None,
     columns: str | None = None,
     quiet: bool = False,
+    hints: tuple[str, str] = COLUMN_HINTS,
 ) -> str | None:
     """Render ``tabs`` in ``fmt``; JSON uses ``json_doc``. Returns the text, or prints with rich.
 
-    ``columns`` is ``--columns`` (None: the default choice); ``out`` a stream the text is meant for
-    (default: standard output), which decides the width."""
+    ``columns`` is the reader's choice of columns (None: the default choice); ``out`` a stream the text is
+    meant for (default: standard output), which decides the width; ``hints`` how the reader chooses columns
+    (``COLUMN_HINTS``), in the caller's words."""
     wanted = resolve_columns(tabs, columns)
     if fmt == "json":
         return to_json(json_doc if json_doc is not None else {"rows": json_rows(tabs[0])})
@@ -528,11 +544,11 @@ def emit(
         return "\n".join(to_markdown(t, wanted) for t in tabs)
     stream = out or sys.stdout
     if out is None and use_rich(stream):
-        print_rich(tabs, wanted)
+        print_rich(tabs, wanted, hints=hints)
         return None
     # chosen columns to a pipe: all of them, whatever the width; else the terminal's width, or 80 for a pipe
     width = None if columns is not None and not _is_tty(stream) else terminal_width(stream)
-    return "\n".join(to_plain(t, width, wanted) for t in tabs)
+    return "\n".join(to_plain(t, width, wanted, hints) for t in tabs)
 
 
 def _is_tty(stream) -> bool:
