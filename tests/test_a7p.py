@@ -10,48 +10,7 @@ from hypothesis import strategies as st
 from coning import a7p
 from coning import units as U
 from coning.a7p import A7pError, A7pProfile, CoefRow, Switch
-
-# The profile message, field by field: tag byte(s) = (number << 3) | wire type, then the value. Numbers
-# above 127 take two varint bytes; a negative int32 takes ten.
-HAND_FIELDS = [
-    b"\x0a\x04Test",  # 1 profile_name "Test"
-    b"\x1a\x07SMK 175",  # 3 bullet_name
-    b"\x38" + b"\xa4\xf4" + b"\xff" * 7 + b"\x01",  # 7 zero_x = -1500 (10-byte two's complement)
-    b"\x48\x26",  # 9 sc_height = 38 mm
-    b"\x50\xfe\x08",  # 10 r_twist = 1150 (11.5 in)
-    b"\x58\xf5\x3d",  # 11 c_muzzle_velocity = 7925 (792.5 m/s)
-    b"\x60\x0f",  # 12 c_zero_temperature = 15 degC
-    b"\x68\xfc\x07",  # 13 c_t_coeff = 1020 (1.02 %/15 degC)
-    b"\x70\x01",  # 14 c_zero_distance_idx = 1
-    b"\x78\x14",  # 15 c_zero_air_temperature = 20 degC
-    b"\x80\x01\x94\x4f",  # 16 c_zero_air_pressure = 10132 (1013.2 hPa)
-    b"\x88\x01\x32",  # 17 c_zero_air_humidity = 50 %
-    b"\x90\x01\xfb" + b"\xff" * 8 + b"\x01",  # 18 c_zero_w_pitch = -5 deg
-    b"\x98\x01\x0c",  # 19 c_zero_p_temperature = 12 degC
-    b"\xa0\x01\xb4\x02",  # 20 b_diameter = 308 (0.308 in)
-    b"\xa8\x01\xd6\x0d",  # 21 b_weight = 1750 (175.0 gr)
-    b"\xb0\x01\xd8\x09",  # 22 b_length = 1240 (1.240 in)
-    b"\xb8\x01\x01",  # 23 twist_dir = LEFT; 24 bc_type omitted = G1
-    b"\xca\x01\x06" + b"\x08\xff\x01\x20\x90\x4e",  # 25 switch {c_idx 255, distance 10000}
-    b"\xd2\x01\x07" + b"\x88\x27\x90\x4e\xb0\xea\x01",  # 26 distances packed: 5000, 10000, 30000
-    b"\xd0\x01\xe0\xd4\x03",  # 26 one more, unpacked: 60000
-    b"\xda\x01\x06" + b"\x08\xe0\x26\x10\x87\x2c",  # 27 row {bc 4960, v 5639}
-    b"\xda\x01\x06" + b"\x08\xba\x27\x10\xd6\x42",  # 27 row {bc 5050, v 8534}
-    b"\xc0\x02\x07",  # 40: unknown varint, skipped
-    b"\xca\x02\x02hi",  # 41: unknown bytes, skipped
-    b"\xea\x01\x03abc",  # 29 device_uuid
-]
-
-
-def wrap(body: bytes) -> bytes:
-    """Payload field 1 = the profile (length as a hand-written varint), prefixed by its MD5 in hex."""
-    n = len(body)
-    length = bytes([n]) if n < 128 else bytes([n & 0x7F | 0x80, n >> 7])
-    payload = b"\x0a" + length + body
-    return hashlib.md5(payload).hexdigest().encode() + payload
-
-
-HAND_FILE = wrap(b"".join(HAND_FIELDS))
+from support import HAND_FIELDS, HAND_FILE, wrap
 
 
 def test_decode_hand_built_file():

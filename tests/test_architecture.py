@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import ast
 import re
 import shutil
 import subprocess
@@ -109,3 +110,178 @@ def test_physics_modules_are_free_of_io_and_cli_imports():
     forbidden = re.compile(r"^\s*(from|import)\s+(\.+)?(profile|output|cli|files|typer|rich|tomllib)\b", re.M)
     bad = [m for m in core if forbidden.search((SRC / f"{m}.py").read_text(encoding="utf-8"))]
     assert not bad, f"physics modules importing I/O, output or CLI: {bad}"
+
+
+# --- only cli/ names flags; no unit system in the library; metric means metric (issue 22) -------------
+
+FLAG = re.compile(r"--[a-z]")
+# The string literals naming a flag still outside cli/, per module: this may only shrink. The output views
+# word their hints with flags (an item of issue 22 still open), truing.py is being reworked on its own
+# branch, profile_write's --set warnings and profile.py's --wind-from hint are the rest.
+FLAGS_NOT_YET_OUT = {
+    "output/card.py": 2,
+    "output/hunting_view.py": 1,
+    "output/montecarlo_view.py": 4,
+    "output/truing_view.py": 1,
+    "output/views.py": 1,
+    "profile.py": 1,
+    "profile_write.py": 10,
+    "truing.py": 4,
+}
+
+
+def _docstrings(tree: ast.AST) -> set[int]:
+    found = set()
+    for node in ast.walk(tree):
+        if isinstance(node, (ast.Module, ast.ClassDef, ast.FunctionDef, ast.AsyncFunctionDef)) and node.body:
+            first = node.body[0]
+            if (
+                isinstance(first, ast.Expr)
+                and isinstance(first.value, ast.Constant)
+                and isinstance(first.value.value, str)
+            ):
+                found.add(id(first.value))
+    return found
+
+
+def flag_literals(source: str) -> list[int]:
+    """Lines of the string literals (f-string parts included) that name a flag, docstrings aside."""
+    tree = ast.parse(source)
+    docs = _docstrings(tree)
+    return [
+        node.lineno
+        for node in ast.walk(tree)
+        if isinstance(node, ast.Constant)
+        and isinstance(node.value, str)
+        and id(node) not in docs
+        and FLAG.search(node.value)
+    ]
+
+
+def test_the_flag_scan_sees_literals_and_f_strings_but_not_docstrings():
+    source = 'def f(x):\n    """Give --out FILE."""\n    a = "--set"\n    return f"{x} --force"\n'
+    assert flag_literals(source) == [3, 4]
+    assert flag_literals('"""--quiet: a module docstring"""\nX = "a - b -- c"\n') == []
+
+
+def test_only_the_cli_names_flags():
+    found = {}
+    for path in sorted(SRC.rglob("*.py")):
+        rel = path.relative_to(SRC).as_posix()
+        if not rel.startswith("cli/"):
+            lines = flag_literals(path.read_text(encoding="utf-8"))
+            if lines:
+                found[rel] = lines
+    grown = {m: lines for m, lines in found.items() if len(lines) > FLAGS_NOT_YET_OUT.get(m, 0)}
+    assert not grown, f"string literals naming a flag outside cli/ (the CLI words flags: cli/flags.py): {grown}"
+    stale = {m: n for m, n in FLAGS_NOT_YET_OUT.items() if len(found.get(m, ())) < n}
+    assert not stale, f"fewer flags left than FLAGS_NOT_YET_OUT says: lower it to {stale} -> the counts found"
+
+
+def _system_parameters(source: str) -> list[str]:
+    """Functions with a parameter that is a unit system (annotated ``System``, or named system/out/view)."""
+    bad = []
+    for node in ast.walk(ast.parse(source)):
+        if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
+            a = node.args
+            for arg in a.posonlyargs + a.args + a.kwonlyargs:
+                note = ast.unparse(arg.annotation) if arg.annotation is not None else ""
+                if arg.arg in ("system", "out", "view") or "System" in note:
+                    bad.append(f"{node.name}({arg.arg})")
+    return bad
+
+
+def test_the_library_takes_no_unit_system():
+    """Numbers are SI until output/ renders them: the profile, the table and the solution never see the
+    document's unit system (truing.py is reworked on its own branch and checked there)."""
+    assert _system_parameters("def f(a, system): pass\ndef g(*, units: U.System): pass\n") == [
+        "f(system)",
+        "g(units)",
+    ]
+    bad = {
+        m: _system_parameters((SRC / m).read_text(encoding="utf-8")) for m in ("profile.py", "table.py", "solution.py")
+    }
+    assert not any(bad.values()), f"unit-system parameters in the library: {bad}"
+
+
+IMPERIAL = re.compile(r"ft/s|degF|\binHg\b|\bft\*lbf\b|\bmph\b|\byd\b")
+METRIC = re.compile(r"m/s|degC|\bhPa\b|\bkm/h\b|\bJ\b|\bcm\b")
+
+
+@pytest.fixture(scope="module")
+def powder_profile(tmp_path_factory):
+    """M118LR with a powder sensitivity, a [zero] in the cold and a trued muzzle velocity at 40 degF."""
+    text = (SRC / "profiles" / "m118lr-175.toml").read_text(encoding="utf-8")
+    text = text.replace(
+        'muzzle_velocity = "2600.07 ft/s"',
+        'muzzle_velocity = "2600.07 ft/s"\nmv_temperature = "59 degF"\npowder_sensitivity = "1.2 ft/s/degF"',
+    )
+    assert "powder_sensitivity" in text
+    text += '\n[zero]\ntemperature = "30 degF"\n'
+    text += (
+        '\n[truing]\nmethod = "mv"\ndate = "2026-12-20"\nmuzzle_velocity = "2833.661 ft/s"\n\n'
+        '[[truing.observations]]\nrange = "1000.000 yd"\ncome_up = "9.80000 mil"\ngiven = "9.8 mil"\n'
+        'temperature = "40.00 degF"\npowder_temperature = "40.00 degF"\npressure = "29.921 inHg"\n'
+        'humidity = 0.0\naltitude = "0.0 ft"\nwind_speed = "0.000 mph"\nwind_from = "270.000 deg"\n'
+        'look_angle = "0.000 deg"\ndate = "2026-12-20"\nused_for = "mv"\n'
+    )
+    path = tmp_path_factory.mktemp("powder") / "powder.toml"
+    path.write_text(text, encoding="utf-8")
+    return path
+
+
+def _reasons(doc: dict) -> list[str]:
+    cond = doc["conditions"]
+    return [cond["muzzle_velocity_reason"], cond["zero"]["muzzle_velocity_reason"]]
+
+
+@pytest.mark.parametrize("units, other", [("metric", IMPERIAL), ("imperial", METRIC)])
+def test_the_muzzle_velocity_is_explained_in_the_documents_units(coning_json, powder_profile, units, other):
+    """The reasons were sentences built in the profile's units: --units metric printed "2608.3 ft/s at
+    69.8 degF ... at powder 89.6 degF" (issue 22)."""
+    doc = coning_json("table", str(powder_profile), "--units", units, "--powder-temperature", "32 degC")
+    cond = doc["conditions"]
+    assert cond["muzzle_velocity_reason_code"] == "mv.trued_carried"
+    assert cond["zero"]["muzzle_velocity_reason_code"] == "mv.sensitivity"
+    for reason in _reasons(doc):
+        assert not other.search(reason), f"--units {units}: {reason!r}"
+    assert ("m/s" in _reasons(doc)[1]) == (units == "metric")
+    plain = coning_json("table", str(powder_profile), "--units", units, "--no-truing")["conditions"]
+    assert plain["muzzle_velocity_reason_code"] == "mv.sensitivity"
+    assert not other.search(plain["muzzle_velocity_reason"])
+
+
+@pytest.mark.parametrize(
+    "command",
+    [["table"], ["card"], ["montecarlo", "--seed", "1", "--shots", "200", "--range", "500yd"], ["profile", "show"]],
+)
+def test_metric_documents_name_no_imperial_muzzle_velocity_units(coning, powder_profile, command):
+    """The sentences and values a command writes about the muzzle velocity and the powder follow --units."""
+    for units, other in (("metric", IMPERIAL), ("imperial", METRIC)):
+        p = coning(*command, str(powder_profile), "--units", units, "--powder-temperature", "32 degC")
+        assert p.returncode == 0, p.stderr
+        lines = [
+            line
+            for line in p.stdout.splitlines()
+            if re.search(r"muzzle velocity|powder|trued|rifle.mv_|muzzle_velocity", line, re.I)
+            and "description" not in line
+        ]
+        bad = [line for line in lines if other.search(line)]
+        assert not bad, f"{' '.join(command)} --units {units}: {bad}"
+
+
+def test_no_test_module_imports_another():
+    """Shared test data and helpers live in tests/support.py (and conftest.py), not in a test module."""
+    tests = ROOT / "tests"
+    names = {p.stem for p in tests.glob("test_*.py")}
+    bad = []
+    for path in sorted(tests.rglob("test_*.py")):
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            if isinstance(node, ast.ImportFrom) and node.module:
+                mods = [node.module]
+            elif isinstance(node, ast.Import):
+                mods = [a.name for a in node.names]
+            else:
+                continue
+            bad += [f"{path.name}: {m}" for m in mods if m.split(".")[-1] in names or m.startswith("tests.")]
+    assert not bad, f"test modules importing test modules: {bad}"

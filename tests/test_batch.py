@@ -13,27 +13,7 @@ from coning import batch as B
 from coning import drag
 from coning import trajectory as T
 from coning.units import FOOT, INCH, MOA, YARD
-from test_trajectory import REFERENCE, reference_shot
-
-REL = 1e-6
-FIELDS = ("time", "drop", "windage", "velocity", "energy", "drop_bore")
-# Near-zero values (drop at the zero range, windage with no wind) compare absolutely: 1e-6 of a
-# typical drop at 100 yd is 1e-7 m.
-FLOOR = 1e-9
-
-
-def close(a: float, b: float) -> bool:
-    return abs(a - b) <= REL * abs(b) + FLOOR
-
-
-def compare(rows: B.Rows, i: int, single: T.Trajectory, where: str):
-    for j, r in enumerate(single.rows):
-        for name in FIELDS:
-            got, want = getattr(rows, name)[i, j], getattr(r, name)
-            assert close(got, want), (
-                f"{where}, {r.range:.2f} m {name}: batch {got!r} vs single {want!r} "
-                f"(off by {abs(got - want) / max(abs(want), FLOOR):.2e} relative)"
-            )
+from support import REFERENCE, REL, compare, reference_shot
 
 
 @pytest.fixture(scope="module")

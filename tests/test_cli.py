@@ -5,7 +5,7 @@ import math
 
 import pytest
 
-from test_trajectory import REFERENCE
+from support import REFERENCE
 
 REF_ARGS = [
     "--mv",

@@ -14,8 +14,7 @@ from coning import solution as S
 from coning import trajectory as T
 from coning.constants import EARTH_ROTATION
 from coning.units import FOOT, INCH, MOA, YARD, parse, parse_wind_zone
-from test_batch import compare
-from test_trajectory import reference_shot
+from support import compare, reference_shot
 
 R1000 = [1000 * YARD]
 RANGES = [r * YARD for r in (100, 300, 500, 700, 1000)]

@@ -10,7 +10,7 @@ import pytest
 from coning import a7p, bullets
 from coning import profile as P
 from coning.drag import bc_si
-from test_a7p import HAND_FILE
+from support import HAND_FILE
 
 
 @pytest.fixture

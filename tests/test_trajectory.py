@@ -11,40 +11,7 @@ from coning import atmosphere as A
 from coning import drag
 from coning import trajectory as T
 from coning.units import FOOT, GRAIN, INCH, LBF, MOA, YARD
-
-# yd: (drop in, drop MOA, wind in, v ft/s, energy ft lbf, t s)
-REFERENCE = {
-    100: (0.00, 0.00, 0.80, 2448.6, 2236, 0.1178),
-    200: (4.31, 2.06, 3.34, 2256.1, 1899, 0.2454),
-    300: (15.47, 4.92, 7.84, 2072.9, 1603, 0.3841),
-    400: (34.73, 8.29, 14.53, 1898.3, 1344, 0.5354),
-    500: (63.68, 12.16, 23.73, 1731.0, 1118, 0.7009),
-    600: (104.27, 16.59, 35.83, 1570.4, 920, 0.8828),
-    700: (159.01, 21.69, 51.31, 1416.6, 749, 1.0840),
-    800: (231.15, 27.59, 70.75, 1270.6, 602, 1.3077),
-    900: (324.93, 34.48, 94.83, 1135.3, 481, 1.5577),
-    1000: (445.66, 42.56, 123.62, 1048.7, 410, 1.8345),
-}
-
-
-def reference_shot(**kw) -> T.Shot:
-    m, d = 168 * GRAIN, 0.308 * INCH
-    machs, cds = drag.standard_table("G7")
-    base = dict(
-        muzzle_velocity=2650 * FOOT,
-        mass=m,
-        diameter=d,
-        drag_mach=machs,
-        drag_cd=cds,
-        form_factor=drag.form_factor(m, d, drag.bc_si(0.223)),
-        sight_height=1.5 * INCH,
-        zero_range=100 * YARD,
-        air=A.icao(),
-        wind_speed=10 * 0.44704,
-        wind_from=math.radians(270),
-    )
-    base.update(kw)
-    return T.Shot(**base)
+from support import REFERENCE, reference_shot
 
 
 @pytest.fixture(scope="module")

@@ -446,7 +446,7 @@ def parse_profile(data: dict, source: str, origins: dict[str, str] | None = None
         r.problem("shot.cant", f"{sh['cant']!r} is beyond any cant a rifle is fired at (at most 45 deg)")
         cant = 0.0
 
-    wind = _wind(r, data.get("wind", {}), system, defaults)
+    wind = _wind(r, data.get("wind", {}), (system.unit("range"), system.unit("wind")), defaults)
 
     defaults += [f"table.{k}" for k in ("units", "look_angle") if k not in t]
     if units not in U.SYSTEMS:
@@ -687,8 +687,9 @@ def _scope(r: _Reader, rf: dict, defaults: list[str]) -> tuple[float | None, str
     return click, scope_unit
 
 
-def _wind(r: _Reader, w, system: U.System, defaults: list[str]) -> Wind:
-    """[wind]: speed and where it comes from, and the zones along the range."""
+def _wind(r: _Reader, w, bare: tuple[str, str], defaults: list[str]) -> Wind:
+    """[wind]: speed and where it comes from, and the zones along the range (``bare``: the range and speed
+    units a bare number in a zone string is read in, table.units')."""
     w = w if isinstance(w, dict) else {}
     defaults += [f"wind.{k}" for k in ("speed", "from") if k not in w]
     speed = r.quantity(w, "speed", "wind.", "velocity", sign="non-negative", default=0.0)
@@ -708,7 +709,7 @@ def _wind(r: _Reader, w, system: U.System, defaults: list[str]) -> Wind:
     elif speed:
         hint = " (or --wind-from 9oclock)" if "wind.speed" in r.origins else ""
         r.problem("wind.from", f'missing: a wind speed needs a direction, e.g. from = "9 oclock"{hint}')
-    zones, sds = _wind_zones(r, w.get("zones"), system) if "zones" in w else ((), ())
+    zones, sds = _wind_zones(r, w.get("zones"), bare) if "zones" in w else ((), ())
     wind = Wind(
         speed=speed or 0.0,
         direction=direction,
@@ -1306,7 +1307,7 @@ def _zero(r: _Reader, zt, air: Air | None, powder: Powder | None, current: Muzzl
     return Zero(air=zero_air, muzzle_velocity=mv, look_angle=look or 0.0, **offsets)
 
 
-def _wind_zones(r: _Reader, raw, system: U.System) -> tuple[tuple[WindZone, ...], tuple]:
+def _wind_zones(r: _Reader, raw, bare: tuple[str, str]) -> tuple[tuple[WindZone, ...], tuple]:
     """[[wind.zones]] (start, speed, from, optional vertical, speed_sd, direction_sd) or strings
     START:SPEED@FROM; the zones in range order and their (speed SD, direction SD), None where not given."""
     key = "wind.zones"
@@ -1322,7 +1323,7 @@ def _wind_zones(r: _Reader, raw, system: U.System) -> tuple[tuple[WindZone, ...]
         where = f"{key}[{k}]"
         if isinstance(zone, str):
             try:
-                start, speed, wfrom = U.parse_wind_zone(zone, system.unit("range"), system.unit("wind"))
+                start, speed, wfrom = U.parse_wind_zone(zone, *bare)
             except U.UnitError as exc:
                 r.problem(where, str(exc))
                 continue
