@@ -12,7 +12,9 @@ from coning import batch as B
 from coning import drag, powder, profile, table
 from coning import solution as S
 from coning import trajectory as T
+from coning import units as U
 from coning.constants import EARTH_ROTATION
+from coning.output.notes import texts as note_texts
 from coning.units import FOOT, INCH, MOA, YARD, parse, parse_wind_zone
 from support import compare, reference_shot
 
@@ -198,8 +200,11 @@ def test_site_in_the_table():
     assert last.coriolis_vertical > 2.0 * INCH and last.coriolis_horizontal > 2.0 * INCH
     closed = table.build(load(setter(site__latitude="45 deg")))
     assert closed.rows[-1].coriolis_vertical == 0.0 and closed.rows[-1].coriolis_horizontal > 2.0 * INCH
-    assert any("Eötvös" in n for n in closed.notes)
-    assert any("needs the latitude" in n for n in table.build(load(setter(site__azimuth=90))).notes)
+    assert [n.code for n in closed.notes] == ["earth.no_azimuth"]
+    assert any("Eötvös" in n for n in note_texts(closed.notes, U.System("metric")))
+    no_latitude = table.build(load(setter(site__azimuth=90))).notes
+    assert [n.code for n in no_latitude] == ["earth.no_latitude"]
+    assert any("needs the latitude" in n for n in note_texts(no_latitude, U.System("imperial")))
 
 
 # --- powder temperature ----------------------------------------------------------------------------

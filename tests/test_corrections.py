@@ -220,6 +220,10 @@ def test_an_scf_given_with_another_drift_method_is_said_to_be_unused():
     from coning import table as T
 
     prof = P.load("m118lr-175")
+    from coning import units as U
+    from coning.output.notes import texts
+
     notes = T.corrections(prof, drift_method="litz", scf=0.01).notes
-    assert any("ScF choice (0.01) is not used" in n for n in notes), notes
-    assert not any("ScF choice" in n for n in T.corrections(prof, scf=0.01).notes)
+    assert [n.code for n in notes] == ["corrections.scf_unused"]
+    assert any("ScF choice (0.01) is not used" in n for n in texts(notes, U.System("imperial"))), notes
+    assert not T.corrections(prof, scf=0.01).notes

@@ -7,8 +7,9 @@ and the words in one place, the renderer. ``CODES`` is the one list of codes, ea
 carries; JSON documents give the code beside the text (``muzzle_velocity_reason_code``), so a script can
 tell the cases apart without reading the words.
 
-Values are SI floats (m/s, K, m/s per K, fractions per K) or short strings naming where an input came from
-(``source``: a profile key, the name the caller gave it, or one of ``SOURCES``).
+Values are SI floats (m/s, K, m/s per K, fractions per K), flags (``given``), or short strings naming where an
+input came from (``source``: a profile key, the name the caller gave it, or one of ``SOURCES``) or a
+method (``method``, ``scf``); ``why`` is another error's message, kept as it was said.
 """
 
 from __future__ import annotations
@@ -48,12 +49,29 @@ CODES: dict[str, tuple[str, tuple[str, ...]]] = {
         "a powder temperature is given, but without a powder model the muzzle velocity does not depend on it",
         ("source",),
     ),
+    # what a range table says about the conditions it applied (table.condition_notes)
+    "earth.no_azimuth": (
+        "Earth's rotation: the latitude alone gives the horizontal term; the vertical needs the azimuth",
+        (),
+    ),
+    "earth.no_latitude": ("Earth's rotation not applied: the azimuth of fire needs the latitude", ()),
+    # what the corrections of a table could not do (table.corrections); ``why``: the solver's own words
+    "corrections.scf_unused": ("the ScF choice is not used: spin drift is by another method", ("scf", "method")),
+    "corrections.litz_fallback": (
+        "the aerodynamic data are missing: the corrections use Litz's rules with Miller's (or the given) Sg",
+        ("why", "sg", "given"),
+    ),
+    "corrections.unstable": (
+        "corrections not applied: gyroscopically unstable by Miller's (or the given) Sg",
+        ("sg", "given"),
+    ),
+    "corrections.not_applied": ("corrections not applied: the solver could not give them", ("why",)),
 }
 
 # The powder temperature's sources that are not an input the user gave (``source`` of the mv.* notes).
 SOURCES = ("the air temperature", "as now", "the zero's air temperature")
 
-Value = Union[float, str, None]
+Value = Union[float, str, bool, None]
 
 
 @dataclass(frozen=True)

@@ -25,7 +25,7 @@ from . import solution as _sol
 from . import trajectory as _traj
 from .errors import AeroInputError, InputError, SolverError
 from .model import Profile
-from .notes import Note
+from .notes import Note, note
 from .records import dataclass
 
 DEFAULT_JUMP_METHOD = "mccoy"  # McCoy MEB Eq 12.98 with CLα: what the 6-DoF measures (docs/corrections.md)
@@ -73,7 +73,7 @@ class RangeTable:
     jump: Correction
     spin_drift: Correction
     sg: float | None = None
-    notes: tuple[str | Note, ...] = field(default=())  # a Note where converted (output/notes.py writes it)
+    notes: tuple[str | Note, ...] = field(default=())  # Notes; a custom drag table's end is still a sentence
     sources: dict[str, str] = field(default_factory=dict)
     # (slant range, hold by the rifleman's rule, the table's hold), rad, at the last row of a sloped LOS
     rifleman_rule: tuple[float, float, float] | None = None
@@ -108,7 +108,7 @@ class Corrections:
     stability: object | None  # stability.Stability at the muzzle, when the aerodynamics are known
     litz_sg: float | None  # the fallback's Sg, when they are not
     reason: str  # why the aerodynamics are unavailable ("" when they are)
-    notes: tuple[str, ...]
+    notes: tuple[Note, ...]  # corrections.* (output/notes.py writes them)
     scf: str | float = "mpm"  # the ScF source of the scf method (solution.drift)
 
     @property
@@ -208,7 +208,7 @@ def corrections(
     _sol.scf_source(scf)
     stab, litz_sg, reason, notes = None, None, "", []
     if asked_scf and spin_drift and drift_method != "scf":
-        notes.append(f"the ScF choice ({scf}) is not used: spin drift is by the {drift_method} method, not the ScF")
+        notes.append(note("corrections.scf_unused", ("corrections.scf",), scf=str(scf), method=drift_method))
     if jump or spin_drift:
         try:
             stab = _sol.stability(profile, sg=sg)[0]
@@ -217,13 +217,13 @@ def corrections(
             how = "given" if sg is not None else "by Miller's rule"
             reason = str(exc)
             if litz_sg > 1.0:
-                notes.append(f"{exc}; meanwhile the corrections use Litz's rules with Sg {litz_sg:.3f} {how}")
+                notes.append(note("corrections.litz_fallback", why=str(exc), sg=litz_sg, given=sg is not None))
             else:
+                notes.append(note("corrections.unstable", sg=litz_sg, given=sg is not None))
                 reason, litz_sg = f"gyroscopically unstable (Sg {litz_sg:.3f} {how})", None
-                notes.append(f"corrections not applied: {reason}")
         except SolverError as exc:
             reason = str(exc)
-            notes.append(f"corrections not applied: {exc}")
+            notes.append(note("corrections.not_applied", why=str(exc)))
     return Corrections(
         profile=profile,
         jump=jump,
@@ -359,19 +359,15 @@ def rifleman_rule(sh: _traj.Shot, elevation: float, last: _traj.Row) -> tuple[fl
     return last.range, math.atan2(row.drop, horizontal), math.atan2(last.drop, last.range)
 
 
-def condition_notes(profile: Profile, lowest_mach: float | None = None) -> tuple[str | Note, ...]:
+def condition_notes(profile: Profile, lowest_mach: float | None = None) -> tuple[Note, ...]:
     """What the table says about the shooting conditions it applied (no units: the views render those, the
     muzzle velocity's warnings, ``Note``s, included, and the rifleman's-rule comparison, ``RangeTable.rifleman_rule``)."""
     notes = []  # a custom drag table's ends: solution.drag_coverage, checked (and said) by build
     site = profile.site
     if site.latitude is not None and site.azimuth is None:
-        notes.append(
-            "Earth's rotation: the latitude alone gives the horizontal (Coriolis) term, by its closed "
-            "form 2 Ω sin λ (X T - ∫x dt); the vertical (Eötvös) term needs the azimuth of fire "
-            "([site] azimuth)"
-        )
+        notes.append(note("earth.no_azimuth", ("site.azimuth",)))
     elif site.azimuth is not None and site.latitude is None:
-        notes.append("Earth's rotation not applied: the azimuth of fire needs the latitude ([site] latitude)")
+        notes.append(note("earth.no_latitude", ("site.latitude",)))
     for mv in (profile.conditions, profile.zero.muzzle_velocity if profile.zero else None):
         if mv is not None and mv.warning is not None:
             notes.append(mv.warning)

@@ -30,6 +30,10 @@ def _sensitivity(out: Out, n: Note) -> str:
     return f"{out('velocity', n['sensitivity'] * per):+.2f} {out.label('velocity')}/{out.label('temperature')}"
 
 
+def _sg_how(n: Note) -> str:
+    return "given" if n["given"] else "by Miller's rule"
+
+
 def _at_powder(out: Out, n: Note) -> str:
     return f"powder {_temperature(out, n['temperature'])} ({n['source']})"
 
@@ -62,6 +66,24 @@ _WRITERS: dict[str, Callable[[Note, Out], str]] = {
         f"{n['source']} is given, but without rifle.powder_sensitivity (and rifle.mv_temperature) or "
         "rifle.mv_table the muzzle velocity does not depend on it"
     ),
+    "earth.no_azimuth": lambda n, out: (
+        "Earth's rotation: the latitude alone gives the horizontal (Coriolis) term, by its closed "
+        "form 2 Ω sin λ (X T - ∫x dt); the vertical (Eötvös) term needs the azimuth of fire "
+        "([site] azimuth)"
+    ),
+    "earth.no_latitude": lambda n, out: (
+        "Earth's rotation not applied: the azimuth of fire needs the latitude ([site] latitude)"
+    ),
+    "corrections.scf_unused": lambda n, out: (
+        f"the ScF choice ({n['scf']}) is not used: spin drift is by the {n['method']} method, not the ScF"
+    ),
+    "corrections.litz_fallback": lambda n, out: (
+        f"{n['why']}; meanwhile the corrections use Litz's rules with Sg {n['sg']:.3f} {_sg_how(n)}"
+    ),
+    "corrections.unstable": lambda n, out: (
+        f"corrections not applied: gyroscopically unstable (Sg {n['sg']:.3f} {_sg_how(n)})"
+    ),
+    "corrections.not_applied": lambda n, out: f"corrections not applied: {n['why']}",
 }
 assert set(_WRITERS) == set(CODES), "every note code has its sentence (notes.CODES)"
 
