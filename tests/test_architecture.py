@@ -125,7 +125,7 @@ FLAGS_NOT_YET_OUT = {
     "output/truing_view.py": 1,
     "output/views.py": 1,
     "profile.py": 1,
-    "profile_write.py": 10,
+    "profile_write.py": 7,
     "truing.py": 4,
 }
 

@@ -156,11 +156,13 @@ def new_profile(
     unsets: list[str],
     bullet: Optional[dict] = None,
     keep_aero: bool = False,
+    set_origin: str = "set",
 ) -> _Written:
     """The TOML text of a new profile: from ``from_`` (a profile name or file) or, without it, from
     :func:`blank`; ``--unset`` keys removed, ``--set`` keys applied; ``bullet`` (a bullet-library row's
     [bullet] keys) replaces the whole [bullet] table first. Changing the bullet's weight, diameter or length
-    drops the old bullet's measured tables unless ``keep_aero``."""
+    drops the old bullet's measured tables unless ``keep_aero``. ``set_origin`` names where a ``sets`` value
+    came from in messages ("set rifle.twist: ..."; the CLI gives its flag)."""
     import datetime as dt
     import tomllib
 
@@ -193,6 +195,7 @@ def new_profile(
     if table_units is None and isinstance(data.get("table"), dict):
         table_units = data["table"].get("units")
     system = table_units if table_units in U.SYSTEMS else "imperial"
+    refused_keys: set[str] = set()
     refused = []  # --set values that the matching flag would refuse: the flag's message, not the parser's
     for key, value in pairs:
         if key in inputs.KEYS and isinstance(value, (str, int, float)) and not isinstance(value, bool):
@@ -200,17 +203,17 @@ def new_profile(
                 value = inputs.read(key, value if isinstance(value, str) else f"{value:g}", system)
             except InputError as exc:
                 sep = " " if inputs.KEYS[key] == "direction" and U.bare_number(value) is not None else ": "
-                refused.append(f"--set {key}{sep}{exc}")
+                refused.append(f"{set_origin} {key}{sep}{exc}")
+                refused_keys.add(key)
         P.set_key(data, key, value)
-        origins[key] = f"--set {key}"
+        origins[key] = f"{set_origin} {key}"
         changed.add(key)
     if refused:
         problems = list(refused)
         try:
             _parse_all(data, source, origins)
         except ProfileError as exc:
-            bad = {u.split(":")[0].split(" ")[1] for u in refused}
-            problems += [p for p in exc.problems if not any(p.startswith(f"--set {k}") for k in bad)]
+            problems += [p for p in exc.problems if not any(p.startswith(f"{set_origin} {k}") for k in refused_keys)]
         raise ProfileError(problems)
     table = data.get("table")
     if isinstance(table, dict):  # the parser reads ranges before start/stop/step: keep only what was asked for

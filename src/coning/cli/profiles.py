@@ -24,6 +24,7 @@ from .common import (
     quiet,
     with_shot_options,
 )
+from .flags import flag
 
 
 def register(app, profile_app) -> None:
@@ -151,7 +152,9 @@ def register(app, profile_app) -> None:
 
             keys, bullet_notes = bullet_keys(bullet)
         try:
-            result = profile_write.new_profile(name, from_, set_ or [], unset or [], bullet=keys, keep_aero=keep_aero)
+            result = profile_write.new_profile(
+                name, from_, set_ or [], unset or [], bullet=keys, keep_aero=keep_aero, set_origin=flag("set")
+            )
         except ProfileError as exc:  # profile new lists every problem, as profile validate does
             for line in exc.problems:
                 sys.stderr.write(f"coning: error: {line}\n")
