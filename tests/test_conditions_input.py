@@ -120,7 +120,8 @@ def test_bad_value_is_one_line_naming_the_key(dotted, value, fragment):
                     ]
                 ),
             ),
-            "rifle.mv_table: gives a muzzle velocity of 8400.0 ft/s at powder 59.0 degF (the air temperature), outside",
+            "rifle.mv_table: gives a muzzle velocity of 8400.0 ft/s (2560.3 m/s) at powder 59.0 degF, 15.0 degC (the air "
+            "temperature), outside",
         ),
     ],
 )

@@ -44,6 +44,7 @@ from . import table as _table
 from . import trajectory as _traj
 from .errors import InputError
 from .model import Profile
+from .notes import Note
 from .records import dataclass
 
 SOURCES = ("mv", "bc", "wind", "wind_dir", "range", "aim")
@@ -177,7 +178,7 @@ class Problem:
     drift: np.ndarray  # m, positive right, at each range
     jump_per_rad: np.ndarray  # m of vertical offset per rad of jump, at each drift_range
     corrections: tuple[_table.Correction, _table.Correction]
-    notes: tuple = ()  # str | notes.Note: the range table's notes (a fallback, a held drag table)
+    notes: tuple[str | Note, ...] = ()  # the range table's notes (a fallback, a held drag table): output/notes.py
     # The winds read apart: each zone of ``base.wind_zones`` -> its wind (0: the wind at the muzzle, the
     # plain wind or a zone from 0; 1, 2, ...: the zones beyond, in range order).
     zone_wind: tuple[int, ...] = ()

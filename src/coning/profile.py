@@ -1149,10 +1149,13 @@ def _mv_table(r: _Reader, raw) -> tuple[tuple[float, float], ...] | None:
     return tuple(out)
 
 
-def _both(value: float, kind: str) -> str:
-    """A quantity in a problem line, which is read before any unit system is chosen: SI, imperial beside."""
+def _both(value: float, kind: str, form: str = "{} ({})") -> str:
+    """A quantity in a problem line in both unit systems, imperial first as BOUNDS words its limits (the
+    parser renders no document: output/ does, in the document's units)."""
     metric, imperial = U.System("metric"), U.System("imperial")
-    return f"{metric(kind, value):.1f} {metric.label(kind)} ({imperial(kind, value):.1f} {imperial.label(kind)})"
+    return form.format(
+        f"{imperial(kind, value):.1f} {imperial.label(kind)}", f"{metric(kind, value):.1f} {metric.label(kind)}"
+    )
 
 
 def _muzzle_velocity(r: _Reader, powder: Powder, temperature: float, temperature_source: str) -> MuzzleVelocity | None:
@@ -1197,7 +1200,7 @@ def _muzzle_velocity(r: _Reader, powder: Powder, temperature: float, temperature
         key = "rifle.mv_table" if powder.table else "rifle.powder_sensitivity"
         r.problem(
             key,
-            f"gives a muzzle velocity of {_both(v, 'velocity')} at powder {_both(temperature, 'temperature')} "
+            f"gives a muzzle velocity of {_both(v, 'velocity')} at powder {_both(temperature, 'temperature', '{}, {}')} "
             f"({temperature_source}), outside what coning models ({text})",
         )
         return None
