@@ -47,7 +47,9 @@ def test_set_accepts_what_the_flag_accepts(key, text, tmp_path):
     except InputError as exc:
         via_flag = exc
     try:
-        via_set = profile_write.new_profile("x", "paper-308-168", [f"{key}={text}"], [], keep_aero=True).profile
+        via_set = profile_write.new_profile(
+            "x", "paper-308-168", [f"{key}={text}"], [], keep_aero=True, set_origin="--set"
+        ).profile
     except InputError as exc:
         via_set = exc
     assert isinstance(via_flag, InputError) == isinstance(via_set, InputError), (flag, text, via_flag, via_set)
