@@ -88,6 +88,9 @@ class Note:
                 return v
         raise KeyError(name)
 
+    def __iter__(self):  # ``"word" in note``: a note is no sentence (output/notes.text writes it)
+        raise TypeError(f"a Note ({self.code}) is not text: output/notes.text writes it")
+
     def get(self, name: str, default: Value = None) -> Value:
         try:
             return self[name]

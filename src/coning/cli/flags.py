@@ -16,7 +16,6 @@ ARGUMENTS = {
     "profile": "profile",  # a profile file coning writes itself (profile new, true --write): no flag
     "set": "--set",
     "unset": "--unset",
-    "from": "--from",
     "name": "NAME",
 }
 # how a reader chooses the columns of a table (output/render.COLUMN_HINTS, in the command line's words)
