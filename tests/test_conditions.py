@@ -12,10 +12,11 @@ from coning import batch as B
 from coning import drag, powder, profile, table
 from coning import solution as S
 from coning import trajectory as T
+from coning import units as U
 from coning.constants import EARTH_ROTATION
+from coning.output.notes import texts as note_texts
 from coning.units import FOOT, INCH, MOA, YARD, parse, parse_wind_zone
-from test_batch import compare
-from test_trajectory import reference_shot
+from support import compare, reference_shot
 
 R1000 = [1000 * YARD]
 RANGES = [r * YARD for r in (100, 300, 500, 700, 1000)]
@@ -199,8 +200,11 @@ def test_site_in_the_table():
     assert last.coriolis_vertical > 2.0 * INCH and last.coriolis_horizontal > 2.0 * INCH
     closed = table.build(load(setter(site__latitude="45 deg")))
     assert closed.rows[-1].coriolis_vertical == 0.0 and closed.rows[-1].coriolis_horizontal > 2.0 * INCH
-    assert any("Eötvös" in n for n in closed.notes)
-    assert any("needs the latitude" in n for n in table.build(load(setter(site__azimuth=90))).notes)
+    assert [n.code for n in closed.notes] == ["earth.no_azimuth"]
+    assert any("Eötvös" in n for n in note_texts(closed.notes, U.System("metric")))
+    no_latitude = table.build(load(setter(site__azimuth=90))).notes
+    assert [n.code for n in no_latitude] == ["earth.no_latitude"]
+    assert any("needs the latitude" in n for n in note_texts(no_latitude, U.System("imperial")))
 
 
 # --- powder temperature ----------------------------------------------------------------------------
@@ -219,7 +223,7 @@ def test_mv_at_the_reference_temperature_is_unchanged():
     at_ref = sensitivity("1.2 ft/s/degF", powder_t="59 degF")
     assert at_ref.rifle.muzzle_velocity == pytest.approx(plain.rifle.muzzle_velocity, rel=1e-12)
     same_rows(rows(plain), rows(at_ref))
-    assert "as given" in plain.conditions.reason
+    assert plain.conditions.reason.code == "mv.as_given"
 
 
 def test_the_linear_forms_agree():
@@ -236,7 +240,9 @@ def test_the_linear_forms_agree():
     ):
         p = sensitivity(text)
         assert p.rifle.muzzle_velocity == pytest.approx(want, rel=1e-12), text
-    assert "rifle.powder_sensitivity" in p.conditions.reason and "rifle.powder_temperature" in p.conditions.reason
+    reason = p.conditions.reason
+    assert reason.code == "mv.sensitivity" and "rifle.powder_sensitivity" in reason.keys
+    assert reason["source"] == "rifle.powder_temperature"
 
 
 def test_the_table_agrees_with_the_linear_form_and_warns_outside():
@@ -256,11 +262,11 @@ def test_the_table_agrees_with_the_linear_form_and_warns_outside():
         outside = parse(temp, "temperature") < parse("0 degF", "temperature") or parse(temp, "temperature") > parse(
             "100 degF", "temperature"
         )
-        assert bool(tabled.conditions.warning) == outside, (temp, tabled.conditions.warning)
+        assert (tabled.conditions.warning is not None) == outside, (temp, tabled.conditions.warning)
         if outside:
-            assert "extrapolated" in tabled.conditions.reason
+            assert tabled.conditions.reason.code == "mv.table_extrapolated"
             assert tabled.conditions.warning in table.build(tabled).notes
-        assert "--powder-temperature" in tabled.conditions.reason
+        assert tabled.conditions.reason["source"] == "--powder-temperature"
 
 
 def test_powder_defaults_to_the_air_temperature():
@@ -273,7 +279,7 @@ def test_powder_defaults_to_the_air_temperature():
     )
     assert cold.rifle.muzzle_velocity == pytest.approx((2600.07 - 20 * 1.2) * FOOT, rel=1e-12)
     assert cold.conditions.powder_temperature == pytest.approx(cold.air.temperature)
-    assert "the air temperature" in cold.conditions.reason
+    assert cold.conditions.reason["source"] == "the air temperature"
 
 
 def test_powder_functions():

@@ -48,11 +48,12 @@ MAX_NAME = 100  # characters in a profile name (a file name is at most 255 bytes
 
 def check_name(name: str) -> None:
     if len(name) > MAX_NAME:
-        raise UsageProblem(f"NAME ({len(name)} characters): a profile name is at most {MAX_NAME} characters")
+        raise UsageProblem.about(
+            "name", f"({len(name)} characters): a profile name is at most {MAX_NAME} characters", sep=" "
+        )
     if name.endswith(".toml") or not _NAME.match(name):
-        raise UsageProblem(
-            f"NAME {name!r}: use letters, digits, '.', '_' and '-' (no .toml, no folder); "
-            "to write somewhere else give --out FILE"
+        raise UsageProblem.about(
+            "name", f"{name!r}: use letters, digits, '.', '_' and '-' (no .toml, no folder)", sep=" ", hint="out"
         )
 
 
@@ -82,7 +83,7 @@ def _unset(data: dict, dotted: str, source: str) -> None:
     for part in parents:
         cur = cur.get(part) if isinstance(cur, dict) else None
     if not isinstance(cur, dict) or last not in cur:
-        raise UsageProblem(f"--unset {dotted}: no such key in {source}")
+        raise UsageProblem.about("unset", f"{dotted}: no such key in {source}", sep=" ")
     del cur[last]
 
 
@@ -153,13 +154,15 @@ def new_profile(
     bullet: Optional[dict] = None,
     keep_aero: bool = False,
     keep_truing: bool = False,
+    set_origin: str = "set",
 ) -> _Written:
     """The TOML text of a new profile: from ``from_`` (a profile name or file) or, without it, from
     :func:`blank`; ``--unset`` keys removed, ``--set`` keys applied; ``bullet`` (a bullet-library row's
     [bullet] keys) replaces the whole [bullet] table first. Changing the bullet's weight, diameter or length
     drops the old bullet's measured tables unless ``keep_aero``. The base profile's [truing] is dropped unless
     ``keep_truing`` (or a --set of a truing key): it was trued for that rifle and load, and its muzzle velocity
-    would silently override a new one."""
+    would silently override a new one. ``set_origin`` names where a ``sets`` value came from in messages
+    ("set rifle.twist: ..."; the CLI gives its flag)."""
     import datetime as dt
     import tomllib
 
@@ -184,14 +187,15 @@ def new_profile(
         key, sep, value = item.partition("=")
         key = key.strip()
         if not sep or not key:
-            raise UsageProblem(f"--set {item!r}: expected KEY=VALUE, e.g. --set 'rifle.zero_range=100 yd'")
+            raise UsageProblem.about("set", f"{item!r}: expected KEY=VALUE", sep=" ", hint="set_form")
         if key == "name":
-            raise UsageProblem("--set name: the name is the NAME argument")
+            raise UsageProblem.about("set", "name: the name is the NAME argument", sep=" ")
         pairs.append((key, _toml_value(value.strip())))
     table_units = next((v for k, v in pairs if k == "table.units"), None)
     if table_units is None and isinstance(data.get("table"), dict):
         table_units = data["table"].get("units")
     system = table_units if table_units in U.SYSTEMS else "imperial"
+    refused_keys: set[str] = set()
     refused = []  # --set values that the matching flag would refuse: the flag's message, not the parser's
     for key, value in pairs:
         if key in inputs.KEYS and isinstance(value, (str, int, float)) and not isinstance(value, bool):
@@ -199,17 +203,17 @@ def new_profile(
                 value = inputs.read(key, value if isinstance(value, str) else f"{value:g}", system)
             except InputError as exc:
                 sep = " " if inputs.KEYS[key] == "direction" and U.bare_number(value) is not None else ": "
-                refused.append(f"--set {key}{sep}{exc}")
+                refused.append(f"{set_origin} {key}{sep}{exc}")
+                refused_keys.add(key)
         P.set_key(data, key, value)
-        origins[key] = f"--set {key}"
+        origins[key] = f"{set_origin} {key}"
         changed.add(key)
     if refused:
         problems = list(refused)
         try:
             _parse_all(data, source, origins)
         except ProfileError as exc:
-            bad = {u.split(":")[0].split(" ")[1] for u in refused}
-            problems += [p for p in exc.problems if not any(p.startswith(f"--set {k}") for k in bad)]
+            problems += [p for p in exc.problems if not any(p.startswith(f"{set_origin} {k}") for k in refused_keys)]
         raise ProfileError(problems)
     table = data.get("table")
     if isinstance(table, dict):  # the parser reads ranges before start/stop/step: keep only what was asked for
@@ -288,7 +292,7 @@ def new_profile(
     try:
         out_text = document_text([line[2:] for line in header.splitlines()], data, pending)
     except (TypeError, ValueError) as exc:
-        raise UsageProblem(f"--set: a value cannot be written as TOML: {exc}") from None
+        raise UsageProblem.about("set", f"a value cannot be written as TOML: {exc}") from None
     written = _parse_all(tomllib.loads(out_text), source, origins)
     if profile_values(written) != profile_values(prof):
         raise RenderError("the written profile would not load back to the same values; nothing written")

@@ -80,7 +80,7 @@ def register(app, profile_app) -> None:
             if kind not in compare_plot.FORMATS:
                 raise UsageProblem(f"--plot {plot}: expected a .png, .pdf or .svg file")
             require_matplotlib("compare plots")
-            files.check_writable(plot, force=force, flag="--plot")
+            files.check_writable(plot, force=force, what="plot")
         first, out = load(profiles[0], overrides, units)
         system = out.system
         ranges = parse_ranges(range_, system, first.table.ranges)
@@ -103,7 +103,7 @@ def register(app, profile_app) -> None:
             hits, targets_text = _hits(loads, ranges, target, out, corrections), [target]
         tab, doc = compare_view.view(loads, out, wind_label, targets_text, hits)
         if plot is not None:
-            files.write_atomic(plot, lambda fh: compare_plot.draw(doc, out, fh, kind), force=force, flag="--plot")
+            files.write_atomic(plot, lambda fh: compare_plot.draw(doc, out, fh, kind), force=force, what="plot")
             doc["plot"] = plot
             note(f"wrote {plot}")
         emit([tab], fmt, doc, columns)

@@ -322,7 +322,7 @@ def register(app, profile_app) -> None:
             if kind not in wez_plot.FORMATS:
                 raise UsageProblem(f"--plot {plot}: expected a .png, .pdf or .svg file")
             require_matplotlib("WEZ plots")
-            files.check_writable(plot, force=force, flag="--plot")
+            files.check_writable(plot, force=force, what="plot")
         prof, out = load(profile, overrides, units)
         if seed < 0:
             raise UsageProblem(f"--seed: expected a whole number >= 0, got {seed}")
@@ -363,7 +363,7 @@ def register(app, profile_app) -> None:
         if plot is not None:
             title = f"WEZ: {prof.name}"
             files.write_atomic(
-                plot, lambda fh: wez_plot.draw(result, out, raw_targets, title, fh, kind), force=force, flag="--plot"
+                plot, lambda fh: wez_plot.draw(result, out, raw_targets, title, fh, kind), force=force, what="plot"
             )
             doc["plot"] = plot
             note(f"wrote {plot}")

@@ -6,6 +6,7 @@ import math
 
 from ..constants import BC_UNIT
 from ..profile_write import has as _has
+from .notes import text as note_text
 
 # --- profile show -----------------------------------------------------------------------------
 
@@ -137,7 +138,7 @@ def show(prof, view, flags: dict[str, str]):
         own_mv,
         view.unit("velocity"),
         "velocity",
-        source=f"derived: {mv.reason}" if modelled and mv else None,
+        source=f"derived: {note_text(mv.reason, view)}" if modelled and mv else None,
     )
     qty("rifle.twist", rf.twist, view.unit("small"), "length")
     add("rifle.twist (calibers)", num(rf.twist / b.diameter, 4), "cal/turn", "derived")
@@ -149,7 +150,12 @@ def show(prof, view, flags: dict[str, str]):
             add("rifle.mv_table", f"{len(pw.table)} rows", "")
         else:
             qty("rifle.mv_temperature", pw.reference_temperature, view.unit("temperature"), "temperature")
-            add("rifle.powder_sensitivity", raw.get("rifle", {}).get("powder_sensitivity", ""))
+            if pw.relative:  # in the document's units, as every other quantity here (not the profile's text)
+                add("rifle.powder_sensitivity", num(pw.relative * 100 * 15), "%/15degC")
+            else:
+                per = view("temperature", 1.0) - view("temperature", 0.0)  # degrees shown per kelvin
+                unit = f"{view.unit('velocity')}/{view.label('temperature')}"
+                add("rifle.powder_sensitivity", num(view("velocity", pw.sensitivity) / per), unit)
         qty(
             "rifle.powder_temperature",
             mv.powder_temperature,
@@ -224,7 +230,7 @@ def show(prof, view, flags: dict[str, str]):
             z.muzzle_velocity.velocity,
             view.unit("velocity"),
             "velocity",
-            source=f"derived: {z.muzzle_velocity.reason}",
+            source=f"derived: {note_text(z.muzzle_velocity.reason, view)}",
         )
         add("zero.look_angle", num(math.degrees(z.look_angle)), "deg")
         qty("zero.offset_up", z.offset_up, view.unit("drop"), "length")

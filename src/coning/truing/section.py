@@ -208,11 +208,11 @@ def write(ref: str | None, t: Truing, system: U.System, *, force: bool, tool: st
         raise SolverError(f"{dest.path}: writing [truing] would change other values of the profile; nothing written")
     if dest.copied_from is not None:
         dest.path.parent.mkdir(parents=True, exist_ok=True)
-        files.write_text(dest.path, new_text, force=False, flag="profile")
+        files.write_text(dest.path, new_text, force=False, what="profile")
     else:
         if dest.path.read_text(encoding="utf-8") != dest.text:
             raise OutputError(f"{dest.path}: changed while coning was reading it; nothing written")
-        files.write_text(dest.path, new_text, force=True, flag="profile")
+        files.write_text(dest.path, new_text, force=True, what="profile")
     return Destination(dest.path, new_text, dest.copied_from)
 
 
@@ -232,7 +232,7 @@ def clear(ref: str | None) -> Path:
             f"{dest.path}: the [truing] section is written in a form coning cannot remove "
             "(an inline table?); remove it by hand"
         )
-    files.write_text(dest.path, new_text, force=True, flag="profile")
+    files.write_text(dest.path, new_text, force=True, what="profile")
     return dest.path
 
 
