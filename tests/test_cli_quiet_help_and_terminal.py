@@ -61,6 +61,18 @@ def test_version(coning):
         assert p.returncode == 0 and p.stdout == f"coning {__version__}\n" and p.stderr == ""
 
 
+def test_a_group_alone_shows_its_help_as_it_reads(coning):
+    """`coning` or `coning profile` with nothing after it: the group's help, line by line as --help prints it
+    (not folded into one error line), on stderr with exit 2, nothing on stdout."""
+    for args, commands in (((), ("table", "wez", "chrono")), (("profile",), ("new", "show", "import"))):
+        p = coning(*args)
+        assert p.returncode == 2 and p.stdout == ""
+        lines = p.stderr.splitlines()
+        assert lines[0].startswith("Usage: coning") and "Commands:" in lines
+        listed = {line.split()[0] for line in lines[lines.index("Commands:") + 1 :] if line.strip()}
+        assert set(commands) <= listed
+
+
 def test_completion_script_and_answers(coning, tmp_path):
     script = coning("--show-completion", "bash")
     assert script.returncode == 0 and "_coning_completion" in script.stdout and "complete " in script.stdout

@@ -210,6 +210,10 @@ def _run(args: list[str]) -> int:
     except typer.Exit as exc:
         return exc.exit_code
     except (typer.TyperException, ConingError) as exc:
+        if type(exc).__name__ == "NoArgsIsHelpError":  # `coning` or `coning profile` alone: the help, as it reads
+            session().failure = ("usage", " ".join(exc.format_message().split()), 2)
+            sys.stderr.write(exc.format_message().rstrip("\n") + "\n")
+            return 2
         code, message, exit_code = failure(exc)
         session().failure = (code, message, exit_code)
         if isinstance(exc, IOFailure):
