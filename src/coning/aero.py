@@ -15,6 +15,7 @@ import math
 import weakref
 from dataclasses import field
 from functools import cache
+from typing import NamedTuple
 
 from . import drag as _drag
 from .errors import AeroInputError  # noqa: F401 (re-exported)
@@ -235,10 +236,15 @@ def _measured(table: AeroTable | None, column: str, mach: float) -> float | None
 
 def drag_cd0(bullet: Bullet, mach: float) -> float:
     """Zero-yaw drag from the drag model: ``i CD_G(M)`` or the custom table (docs/physics.md §2)."""
+    return drag_cd0_line(bullet)(mach)
+
+
+def drag_cd0_line(bullet: Bullet):
+    """``mach -> drag_cd0(bullet, mach)``, the drag table's interpolator found once."""
     if bullet.drag_table is not None and bullet.drag_model == "CUSTOM":
-        return _drag.cd_at(*bullet.drag_table, mach)
+        return _drag.interpolator(*bullet.drag_table)
     machs, cds = _drag.standard_table(bullet.drag_model)
-    return _drag.cd_at(machs, cds, mach, _drag.form_factor(bullet.mass, bullet.diameter, bullet.bc))
+    return _drag.interpolator(machs, cds, _drag.form_factor(bullet.mass, bullet.diameter, bullet.bc))
 
 
 def inertias(bullet: Bullet) -> tuple[float, float, dict[str, str]]:
@@ -276,13 +282,53 @@ class AeroModel:
     muzzle_mach: float = 0.0
 
     def at(self, mach: float) -> Coefficients:
-        bullet, g = self.bullet, self.bullet.geometry
-        lines, src = _sources(self)  # which columns are measured, and so every source, do not depend on Mach
-        line = lines.get("cd0")
-        cd0 = line(mach) if line is not None else drag_cd0(bullet, mach)
-        line = lines.get("cl_alpha")
-        if line is not None:
-            cla = line(mach)
+        values = _values_fn(self)(mach)
+        return Coefficients(mach=mach, **values._asdict(), sources=_sources(self)[1])
+
+    def values(self):
+        """``mach -> AeroValues``: the coefficients of ``at`` without their sources, made once per model
+        (the 6-DoF and the modified point mass ask for them at every integration stage)."""
+        return _values_fn(self)
+
+
+class AeroValues(NamedTuple):
+    """The numbers of ``Coefficients`` at one Mach (``AeroModel.values``): a tuple, cheap to make."""
+
+    cd0: float
+    cl_alpha: float
+    cm_alpha: float
+    cd_alpha2: float | None
+    cmq_cmad: float | None
+    clp: float | None
+    cmpa: float | None
+    cnpa: float
+    ix: float
+    iy: float
+
+
+_VALUES: dict[int, object] = {}  # id(model) -> its values function, while the model lives
+
+
+def _values_fn(model: AeroModel):
+    """The function behind ``AeroModel.at`` and ``AeroModel.values``: each coefficient from its one source
+    (a measured column's broken line, else the estimate), the lookups done once."""
+    known = _VALUES.get(id(model))
+    if known is not None:
+        return known
+    bullet, g = model.bullet, model.bullet.geometry
+    lines, _ = _sources(model)
+    ix, iy = model.ix, model.iy
+    line_cd0, line_cla, line_cma = lines.get("cd0"), lines.get("cl_alpha"), lines.get("cm_alpha")
+    line_cda2, line_cmq, line_clp = lines.get("cd_alpha2"), lines.get("cmq_cmad"), lines.get("clp")
+    line_cmpa, line_cnpa = lines.get("cmpa"), lines.get("cnpa")
+    cd0_line = line_cd0 if line_cd0 is not None else drag_cd0_line(bullet)
+    cm_miller, muzzle_mach = model.cm_alpha_miller, model.muzzle_mach
+    length_cal = bullet.length_cal
+    typical_clp = _tabulated(*TYPICAL_CLP)
+
+    def values(mach: float) -> AeroValues:
+        if line_cla is not None:
+            cla = line_cla(mach)
         elif g is not None:
             cla = lift_slope_estimate(g, mach)
         else:
@@ -290,36 +336,30 @@ class AeroModel:
                 "the lift slope CLα is unknown: give [bullet.aero] mach and cl_alpha, or [bullet.geometry] "
                 "(ogive_length, meplat_diameter, base_diameter, boattail_length, rtr)"
             )
-        line = lines.get("cm_alpha")
-        cma = line(mach) if line is not None else self.cm_alpha_miller * _typical_cm_alpha_shape(mach, self.muzzle_mach)
-        line = lines.get("cd_alpha2")
+        cma = line_cma(mach) if line_cma is not None else cm_miller * _typical_cm_alpha_shape(mach, muzzle_mach)
         cda2 = (
-            line(mach)
-            if line is not None
-            else yaw_drag_estimate(g, bullet.length_cal, mach, cla)
+            line_cda2(mach)
+            if line_cda2 is not None
+            else yaw_drag_estimate(g, length_cal, mach, cla)
             if g is not None
             else None
         )
-        extra = {}
-        for col in ("cmq_cmad", "clp", "cmpa"):
-            line = lines.get(col)
-            extra[col] = line(mach) if line is not None else None
-        if extra["clp"] is None:
-            extra["clp"] = _column_at(TYPICAL_CLP[0], TYPICAL_CLP[1], mach)
-        line = lines.get("cnpa")
-        cnpa = line(mach) if line is not None else 0.0
-        return Coefficients(
-            mach=mach,
-            cd0=cd0,
-            cl_alpha=cla,
-            cm_alpha=cma,
-            cd_alpha2=cda2,
-            cnpa=cnpa,
-            ix=self.ix,
-            iy=self.iy,
-            sources=src,  # shared by every Mach of this model: read it, copy it to change it
-            **extra,
+        return AeroValues(
+            cd0_line(mach),
+            cla,
+            cma,
+            cda2,
+            line_cmq(mach) if line_cmq is not None else None,
+            line_clp(mach) if line_clp is not None else typical_clp(mach),
+            line_cmpa(mach) if line_cmpa is not None else None,
+            line_cnpa(mach) if line_cnpa is not None else 0.0,
+            ix,
+            iy,
         )
+
+    _VALUES[id(model)] = values
+    weakref.finalize(model, _VALUES.pop, id(model), None)
+    return values
 
 
 _SOURCES: dict[int, tuple[dict, dict]] = {}  # id(model) -> (measured lines, sources), while the model lives

@@ -122,15 +122,17 @@ def make_rates(shot: _traj.Shot, model: AeroModel, *, twist_sign: int, sg_scale:
     else:
         wx = wy = wz = 0.0
     gx, gy, gz = gravity
+    air = _traj.air_function(shot)
+    values = model.values()
 
     def rates(x: float, s):
         t, y, z, vx, vy, vz, p = s
         ux, uy, uz = vx - wx, vy - wy, vz - wz
         v2 = ux * ux + uy * uy + uz * uz
         v = math.sqrt(v2)
-        rho, sound = _traj.air_at(shot, x, y)
+        rho, sound = air(x, y)
         mach = v / sound
-        c = model.at(mach)
+        c = values(mach)
         half = rho * area / (2.0 * mass)
         signed_p = twist_sign * p
         lift = half * c.cl_alpha * v2

@@ -174,6 +174,61 @@ def make_rates(k_drag, cd, v_wind, gx, gy, sin_look, cos_look, rho0, a0, t0, sqr
             inv = 1.0 / vx
             return (inv, vy * inv, vz * inv, (gx - k * ux) * inv, (gy - k * uy) * inv, -k * uz * inv)
 
+        def rk4(x, s, h):
+            """``rk4_step(rates, x, s, h)`` with the four ``rates`` written out: the same arithmetic in the
+            same order (so the same numbers to the last bit), without four calls and their tuples."""
+            t, y, z, vx, vy, vz = s
+            h2 = 0.5 * h
+            # stage a at (x, s)
+            ux = vx - wx
+            uy = vy - wy
+            uz = vz - wz
+            u = sqrt(ux * ux + uy * uy + uz * uz)
+            ratio = 1.0 - lapse_t * (x * sin_look + y * cos_look)
+            k = k_rho * ratio**DENSITY_EXPONENT * cd(u / (a0 * sqrt(ratio))) * u
+            a0_ = 1.0 / vx
+            a1, a2, a3, a4, a5 = vy * a0_, vz * a0_, (gx - k * ux) * a0_, (gy - k * uy) * a0_, -k * uz * a0_
+            # stage b at the midpoint along a
+            xm = x + h2
+            by, bvx, bvy, bvz = y + h2 * a1, vx + h2 * a3, vy + h2 * a4, vz + h2 * a5
+            ux = bvx - wx
+            uy = bvy - wy
+            uz = bvz - wz
+            u = sqrt(ux * ux + uy * uy + uz * uz)
+            ratio = 1.0 - lapse_t * (xm * sin_look + by * cos_look)
+            k = k_rho * ratio**DENSITY_EXPONENT * cd(u / (a0 * sqrt(ratio))) * u
+            b0 = 1.0 / bvx
+            b1, b2, b3, b4, b5 = bvy * b0, bvz * b0, (gx - k * ux) * b0, (gy - k * uy) * b0, -k * uz * b0
+            # stage c at the midpoint along b
+            cy, cvx, cvy, cvz = y + h2 * b1, vx + h2 * b3, vy + h2 * b4, vz + h2 * b5
+            ux = cvx - wx
+            uy = cvy - wy
+            uz = cvz - wz
+            u = sqrt(ux * ux + uy * uy + uz * uz)
+            ratio = 1.0 - lapse_t * (xm * sin_look + cy * cos_look)
+            k = k_rho * ratio**DENSITY_EXPONENT * cd(u / (a0 * sqrt(ratio))) * u
+            c0 = 1.0 / cvx
+            c1, c2, c3, c4, c5 = cvy * c0, cvz * c0, (gx - k * ux) * c0, (gy - k * uy) * c0, -k * uz * c0
+            # stage d at the end along c
+            dy, dvx, dvy, dvz = y + h * c1, vx + h * c3, vy + h * c4, vz + h * c5
+            ux = dvx - wx
+            uy = dvy - wy
+            uz = dvz - wz
+            u = sqrt(ux * ux + uy * uy + uz * uz)
+            ratio = 1.0 - lapse_t * ((x + h) * sin_look + dy * cos_look)
+            k = k_rho * ratio**DENSITY_EXPONENT * cd(u / (a0 * sqrt(ratio))) * u
+            d0 = 1.0 / dvx
+            h6 = h / 6.0
+            return (
+                t + h6 * (a0_ + 2.0 * (b0 + c0) + d0),
+                y + h6 * (a1 + 2.0 * (b1 + c1) + dvy * d0),
+                z + h6 * (a2 + 2.0 * (b2 + c2) + dvz * d0),
+                vx + h6 * (a3 + 2.0 * (b3 + c3) + (gx - k * ux) * d0),
+                vy + h6 * (a4 + 2.0 * (b4 + c4) + (gy - k * uy) * d0),
+                vz + h6 * (a5 + 2.0 * (b5 + c5) + -k * uz * d0),
+            )
+
+        rates.rk4 = rk4
         return rates
 
     ox, oy, oz = (2.0 * o for o in omega)
@@ -196,6 +251,15 @@ def make_rates(k_drag, cd, v_wind, gx, gy, sin_look, cos_look, rho0, a0, t0, sqr
         )
 
     return rates_rotating
+
+
+def stepper(rates):
+    """``(x, s, h) -> rk4_step(rates, x, s, h)``: the fused step ``make_rates`` attaches to the plain
+    equations (``rates.rk4``), else the generic one."""
+    fused = getattr(rates, "rk4", None)
+    if fused is not None:
+        return fused
+    return lambda x, s, h: rk4_step(rates, x, s, h)
 
 
 def rk4_step(rates, x, s, h):
@@ -385,12 +449,12 @@ def _step_grid(stops: tuple[float, ...], step: float) -> tuple[float, ...]:
 
 def _height_at(model: _Model, shot: Shot, elevation: float, x_target: float) -> float:
     """y at range x_target (``model`` in the zero conditions: no wind), for zeroing."""
-    rates, s, x = model.rates, model.launch(elevation), 0.0
+    step, s, x = stepper(model.rates), model.launch(elevation), 0.0
     n = max(1, math.ceil(x_target / shot.step))
     h = x_target / n
     vmin = shot.min_velocity
     for _ in range(n):
-        s = rk4_step(rates, x, s, h)
+        s = step(x, s, h)
         x += h
         if not (s[3] > 0.0 and s[3] * s[3] + s[4] * s[4] >= vmin * vmin):
             raise TrajectoryError(
@@ -547,8 +611,9 @@ def _refine(seg: _Segment, x0: float, s0, m0: float, x1: float, s1, m1: float, t
     lo, m_lo, hi, m_hi = 0.0, m0, 1.0, m1
     prev = (theta + 1.0, m + (m1 - m0))  # the step's mean dM/dtheta seeds the secant
     s = s1
+    step = stepper(rates)
     for _ in range(30):
-        s = rk4_step(rates, x0, s0, theta * h)
+        s = step(x0, s0, theta * h)
         m = mach(x0 + theta * h, s)
         if abs(m - target) < 1e-8:  # ~1e-5 m along the range
             break
@@ -640,10 +705,10 @@ def _solve(shot: Shot, stops: list[float], elevation: float, dense: bool, events
     thresholds = [th for th in thresholds if m_prev > th[0]]
     vmin2 = shot.min_velocity**2
     for seg, nodes in pieces:
-        rates, mach = seg.rates, seg.mach
+        step, mach = stepper(seg.rates), seg.mach
         for x_next in nodes:
             s_prev, x_prev = s, x
-            s = rk4_step(rates, x, s, x_next - x)
+            s = step(x, s, x_next - x)
             x = x_next
             v2 = s[3] * s[3] + s[4] * s[4] + s[5] * s[5]
             if not (s[3] > 0.0 and v2 >= vmin2 and math.isfinite(v2)):
@@ -706,9 +771,21 @@ def time_to_mach(shot: Shot, target: float, elevation: float | None = None, limi
 def air_at(shot: Shot, x: float, y: float) -> tuple[float, float]:
     """(density, speed of sound) at (x, y) of the LOS frame: the ICAO lapse with height above the firing
     point (docs/physics.md §1), as in ``make_rates``."""
-    height = x * math.sin(shot.look_angle) + y * math.cos(shot.look_angle)
-    ratio = 1.0 - LAPSE / shot.air.temperature * height
-    return density(shot.air) * ratio**DENSITY_EXPONENT, speed_of_sound(shot.air) * math.sqrt(ratio)
+    return air_function(shot)(x, y)
+
+
+def air_function(shot: Shot):
+    """``(x, y) -> air_at(shot, x, y)``, the firing point's air found once (for integrators that ask at
+    every stage: the modified point mass, the 6-DoF)."""
+    sin_l, cos_l = math.sin(shot.look_angle), math.cos(shot.look_angle)
+    lapse_t = LAPSE / shot.air.temperature
+    rho0, a0 = density(shot.air), speed_of_sound(shot.air)
+
+    def air(x: float, y: float) -> tuple[float, float]:
+        ratio = 1.0 - lapse_t * (x * sin_l + y * cos_l)
+        return rho0 * ratio**DENSITY_EXPONENT, a0 * math.sqrt(ratio)
+
+    return air
 
 
 def air_along(shot: Shot, row: Row) -> tuple[float, float]:

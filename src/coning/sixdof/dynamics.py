@@ -54,14 +54,16 @@ def aero_from_model(model) -> tuple[Callable[[float], Aero], dict[str, str]]:
     The zero-yaw drag is the point mass's (``aero.drag_cd0``), not a measured CD0 column: the 6-DoF, the
     point mass and the modified point mass fly one drag, so what separates them is the angular motion alone.
     (The paper's bullet has McCoy's measured CD0, up to 6 % from its G7 BC; the coning-theory formulas use it.)"""
-    from ..aero import drag_cd0
+    from ..aero import drag_cd0_line
 
     bullet = model.bullet
+    values = model.values()
+    cd0_of = drag_cd0_line(bullet)
 
     def at(mach: float) -> Aero:
-        c = model.at(mach)
+        c = values(mach)
         return Aero(
-            drag_cd0(bullet, mach),
+            cd0_of(mach),
             c.cd_alpha2 or 0.0,
             c.cl_alpha,
             c.cm_alpha,
@@ -98,9 +100,6 @@ class Launch:
     axis_rate: Vec = (0.0, 0.0, 0.0)
 
 
-_AirPoint = namedtuple("_AirPoint", "range drop")
-
-
 @dataclass(frozen=True)
 class Environment:
     """Gravity and wind in the LOS frame (m/s², m/s) and ``air(x, y) -> (rho, speed of sound)``.
@@ -134,8 +133,7 @@ def environment_of(shot, *, wind: bool = True, zones=()) -> Environment:
         wx, wz = s.wind_vector()
         return (wx * cos_l, -wx * sin_l, wz)
 
-    def air(x: float, y: float) -> tuple[float, float]:
-        return _traj.air_along(shot, _AirPoint(x, -y))
+    air = _traj.air_function(shot)
 
     muzzle = los(shot) if wind else (0.0, 0.0, 0.0)
     ranged = tuple(
