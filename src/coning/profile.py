@@ -16,6 +16,7 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
+from . import memo as _memo
 from . import powder as _powder
 from . import units as U
 from .atmosphere import Air, asm_to_icao_bc, icao, speed_of_sound
@@ -1590,14 +1591,22 @@ def load(
 
     ``truing=False`` ignores the profile's [truing] section (it is then not even validated)."""
     source, text = read_text(ref)
-    data = decode(source, text)
-    if not truing:
-        data.pop("truing", None)
-    origins = {}
-    for dotted, (flag, value) in (overrides or {}).items():
-        set_key(data, dotted, value)
-        origins[dotted] = flag
-    return parse_profile(data, source, origins)
+
+    def parsed() -> Profile:
+        data = decode(source, text)
+        if not truing:
+            data.pop("truing", None)
+        origins = {}
+        for dotted, (flag, value) in (overrides or {}).items():
+            set_key(data, dotted, value)
+            origins[dotted] = flag
+        return parse_profile(data, source, origins)
+
+    # The file is read every time; what is parsed from the same text and overrides is parsed once (``memo``),
+    # unless the profile may name a drag table file (read while parsing, it may change between requests).
+    if "drag_table" in text or "drag_table" in repr(overrides):
+        return parsed()
+    return _memo.remember("profile", f"{source}\0{text}\0{truing}\0{overrides!r}", parsed)
 
 
 def set_key(data: dict, dotted: str, value: Any) -> None:

@@ -13,6 +13,7 @@ from . import aero as _aero
 from . import drag as _drag
 from . import drift as _drift
 from . import jump as _jump
+from . import memo as _memo
 from . import mpm as _mpm
 from . import stability as _stab
 from . import trajectory as _traj
@@ -435,13 +436,16 @@ def drift(
     mdl = model(profile)
     sign = r.twist_sign
     sh = shot(profile, wind=False, step=DENSE_STEP)
+    # Each flight below is remembered by all its inputs (``memo``): a batch of requests on one load flies it once.
+    key_sh = repr(sh)
     if elevation is None:
-        elevation = _traj.zero_elevation(replace(sh, step=_traj.DEFAULT_STEP))
+        elevation = _memo.remember("zero", key_sh, lambda: _traj.zero_elevation(replace(sh, step=_traj.DEFAULT_STEP)))
     stops = sorted({float(x) for x in ranges})
     x0 = r.zero_range
     level = profile.table.look_angle == 0.0
     flown = sorted(set(stops) | ({x0} if zero_reference and level else set()))
-    traj = _traj.solve(sh, flown, elevation, dense=integrate)
+    key_flight = f"{key_sh} {flown!r} {elevation!r} {integrate}"
+    traj = _memo.remember("drift-flight", key_flight, lambda: _traj.solve(sh, flown, elevation, dense=integrate))
     drag_note = drag_coverage(
         profile, min((x.mach for x in traj.rows), default=m.mach), m.mach, "the flight to the last range"
     )
@@ -452,7 +456,9 @@ def drift(
     }
 
     fp, fp_note = None, ""
-    transonic = traj.event("transonic") or _traj.time_to_mach(sh, _traj.TRANSONIC_MACH, elevation)
+    transonic = traj.event("transonic") or _memo.remember(
+        "transonic", f"{key_sh} {elevation!r}", lambda: _traj.time_to_mach(sh, _traj.TRANSONIC_MACH, elevation)
+    )
     g = b.geometry
     if transonic is None or m.mach <= _traj.TRANSONIC_MACH:
         fp_note = "the bullet starts below Mach 1.2: the firing-point procedure does not apply"
@@ -486,21 +492,28 @@ def drift(
         st.coefficients.ix, st.coefficients.iy, m.spin, m.rho, b.area, b.diameter, m.velocity, st.coefficients.cm_alpha
     )
     mpm_at, ratios, scf_fit = {}, [], None
+    key_mdl = repr(mdl)
     if fly_mpm:
-        fit_rows = _scf_fit_rows(sh, elevation, flown[-1])
-        fit_at = [row.range for row in fit_rows]
-        flight = _mpm.solve(
-            shot(profile, wind=False),
-            mdl,
-            sorted(set(flown) | set(fit_at)),
-            spin0=m.spin,
-            twist_sign=sign,
-            elevation=elevation,
-            sg_scale=scale,
+        fit_rows = _memo.remember(
+            "scf-fit-rows", f"{key_sh} {elevation!r} {flown[-1]!r}", lambda: _scf_fit_rows(sh, elevation, flown[-1])
         )
-        mpm_at = {row.range: row for row in flight.rows}
+        fit_at = [row.range for row in fit_rows]
+        calm = shot(profile, wind=False)
+        # The ScF alone (the "mpm" method not asked for) needs the fit's ranges only: the same flight for every
+        # table of the load, whatever its ranges.
+        fit_only = "mpm" not in methods
+        mpm_ranges = sorted(set(fit_at) if fit_only else set(flown) | set(fit_at))
+        flight = _memo.remember(
+            "mpm",
+            f"{calm!r} {key_mdl} {mpm_ranges!r} {m.spin!r} {sign!r} {elevation!r} {scale!r}",
+            lambda: _mpm.solve(
+                calm, mdl, mpm_ranges, spin0=m.spin, twist_sign=sign, elevation=elevation, sg_scale=scale
+            ),
+        )
+        flown_mpm = {row.range: row for row in flight.rows}
         fit_drops = [row.drop_bore for row in fit_rows]
-        fit_drifts = [sign * mpm_at[x].windage for x in fit_at]
+        fit_drifts = [sign * flown_mpm[x].windage for x in fit_at]
+        mpm_at = {} if fit_only else flown_mpm
         ratios = [sd / abs(d) for sd, d in zip(fit_drifts, fit_drops) if abs(d) > 1e-6]
     if ratios:
         scf_fit = ScfFit(
@@ -527,18 +540,24 @@ def drift(
     dense = list(traj.dense)
     samples, coning_note = None, "the paper's Eqs 66-69 as written (adjusted-classic yaw of repose)"
     if integrate:
-        airs = [_traj.air_along(sh, row) for row in dense]
-        speeds = [row.mach * a for row, (_, a) in zip(dense, airs)]
-        try:
-            samples = _drift.paper_integration(
-                [row.time for row in dense],
-                speeds,
-                [row.mach for row in dense],
-                [rho for rho, _ in airs],
-                mdl,
-                m.spin,
-                sg_scale=scale,
+
+        def integration():
+            airs = [_traj.air_along(sh, row) for row in dense]
+            speeds = [row.mach * a for row, (_, a) in zip(dense, airs)]
+            return tuple(
+                _drift.paper_integration(
+                    [row.time for row in dense],
+                    speeds,
+                    [row.mach for row in dense],
+                    [rho for rho, _ in airs],
+                    mdl,
+                    m.spin,
+                    sg_scale=scale,
+                )
             )
+
+        try:
+            samples = _memo.remember("paper", f"{key_flight} {key_mdl} {m.spin!r} {scale!r}", integration)
         except UnstableError as exc:
             coning_note = f"not available: {exc}"
     else:

@@ -1,0 +1,45 @@
+"""Derived values remembered by their inputs: a flight that costs milliseconds is flown once per process for
+the same inputs (``coning batch`` answers many requests on one profile; docs/performance.md).
+
+``remember(kind, key, compute)`` returns ``compute()`` the first time ``(kind, key)`` is asked for and the
+same (immutable) value afterwards. ``key`` holds every input of the computation (a ``repr`` of frozen
+records: floats print exactly, so two keys are equal only for equal inputs), so a remembered value is the
+value ``compute()`` would return, to the last bit. At most ``SIZE`` values are kept (the oldest goes first).
+
+A second level may be plugged in by the command line (``STORE``: an object with ``get(kind, key)`` -> value
+or None and ``put(kind, key, value)``, ``coning.cli.cache``: a file cache in the user's cache directory for
+the kinds it can write). A store that fails or holds nothing changes nothing but the time taken.
+No physics here: the callers (``solution``) say what is remembered.
+"""
+
+from __future__ import annotations
+
+SIZE = 128
+_VALUES: dict[tuple[str, str], object] = {}
+STORE = None  # the second level, set by the command line; None in library use
+
+
+def remember(kind: str, key: str, compute):
+    """``compute()``, remembered under ``(kind, key)``."""
+    k = (kind, key)
+    try:
+        return _VALUES[k]
+    except KeyError:
+        pass
+    value = None
+    store = STORE
+    if store is not None:
+        value = store.get(kind, key)
+    if value is None:
+        value = compute()
+        if store is not None:
+            store.put(kind, key, value)
+    if len(_VALUES) >= SIZE:
+        _VALUES.pop(next(iter(_VALUES)))
+    _VALUES[k] = value
+    return value
+
+
+def forget() -> None:
+    """Drop every remembered value (tests; a long-lived process that wants the memory back)."""
+    _VALUES.clear()
