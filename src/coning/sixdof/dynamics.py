@@ -208,6 +208,7 @@ def make_rates(body: Body, env: Environment, aero: Callable[[float], Aero]):
             mz,
         )
 
+    rates.rk4 = _fused_rk4(rates)
     return rates
 
 
@@ -239,6 +240,62 @@ def _unit(v: Vec) -> Vec:
 
 def rk4_step(rates, s, h):
     """One classical Runge-Kutta step of size h in time, the spin axis renormalised after it."""
+    fused = getattr(rates, "rk4", None)
+    if fused is not None:
+        return fused(s, h)
+    return _rk4_step(rates, s, h)
+
+
+def _fused_rk4(rates):
+    """``_rk4_step(rates, s, h)`` with the twelve components written out: the same arithmetic in the same
+    order (the same numbers to the last bit), without the generator expressions."""
+
+    def rk4(s, h):
+        s0, s1, s2, s3, s4, s5, s6, s7, s8, s9, s10, s11 = s
+        h2 = 0.5 * h
+        a0, a1, a2, a3, a4, a5, a6, a7, a8, a9, a10, a11 = rates(s)
+        b0, b1, b2, b3, b4, b5, b6, b7, b8, b9, b10, b11 = rates(
+            (
+                s0 + h2 * a0, s1 + h2 * a1, s2 + h2 * a2, s3 + h2 * a3, s4 + h2 * a4, s5 + h2 * a5,
+                s6 + h2 * a6, s7 + h2 * a7, s8 + h2 * a8, s9 + h2 * a9, s10 + h2 * a10, s11 + h2 * a11,
+            )
+        )  # fmt: skip
+        c0, c1, c2, c3, c4, c5, c6, c7, c8, c9, c10, c11 = rates(
+            (
+                s0 + h2 * b0, s1 + h2 * b1, s2 + h2 * b2, s3 + h2 * b3, s4 + h2 * b4, s5 + h2 * b5,
+                s6 + h2 * b6, s7 + h2 * b7, s8 + h2 * b8, s9 + h2 * b9, s10 + h2 * b10, s11 + h2 * b11,
+            )
+        )  # fmt: skip
+        d0, d1, d2, d3, d4, d5, d6, d7, d8, d9, d10, d11 = rates(
+            (
+                s0 + h * c0, s1 + h * c1, s2 + h * c2, s3 + h * c3, s4 + h * c4, s5 + h * c5,
+                s6 + h * c6, s7 + h * c7, s8 + h * c8, s9 + h * c9, s10 + h * c10, s11 + h * c11,
+            )
+        )  # fmt: skip
+        h6 = h / 6.0
+        x = s6 + h6 * (a6 + 2.0 * (b6 + c6) + d6)
+        y = s7 + h6 * (a7 + 2.0 * (b7 + c7) + d7)
+        z = s8 + h6 * (a8 + 2.0 * (b8 + c8) + d8)
+        n = math.sqrt(x**2 + y**2 + z**2)
+        return (
+            s0 + h6 * (a0 + 2.0 * (b0 + c0) + d0),
+            s1 + h6 * (a1 + 2.0 * (b1 + c1) + d1),
+            s2 + h6 * (a2 + 2.0 * (b2 + c2) + d2),
+            s3 + h6 * (a3 + 2.0 * (b3 + c3) + d3),
+            s4 + h6 * (a4 + 2.0 * (b4 + c4) + d4),
+            s5 + h6 * (a5 + 2.0 * (b5 + c5) + d5),
+            x / n,
+            y / n,
+            z / n,
+            s9 + h6 * (a9 + 2.0 * (b9 + c9) + d9),
+            s10 + h6 * (a10 + 2.0 * (b10 + c10) + d10),
+            s11 + h6 * (a11 + 2.0 * (b11 + c11) + d11),
+        )
+
+    return rk4
+
+
+def _rk4_step(rates, s, h):
     h2 = 0.5 * h
     k1 = rates(s)
     k2 = rates(tuple(a + h2 * b for a, b in zip(s, k1)))
