@@ -43,12 +43,14 @@ BIN = Path(sys.executable).parent
 CONING = [str(BIN / "coning")] if (BIN / "coning").exists() else [sys.executable, "-m", "coning"]
 
 TARGETS = {
-    "single_ratio": 1.0,
+    "single_ratio": 0.8,  # coning / the fastest compiled peer engine, same run (issue 26)
+    "drop_tolerance_in": 0.05,  # the 1000 yd drop against THEORY.md §2's
     "batch_us": 10.0,
     "batch_vs_peer": 20.0,
-    "start_up_ratio": 1.5,
-    "start_up_aim": 1.3,
-    "batch_requests_gain": 5.0,
+    "start_up_ratio": 1.3,  # coning table / jump over `python -c "import typer"`, paired runs
+    "batch_request_ms": 2.0,
+    "batch_requests_gain": 50.0,
+    "sixdof_s": 0.3,  # 0.5 s of flight
 }
 
 
@@ -80,6 +82,11 @@ def machine() -> dict:
 # --- single shot -------------------------------------------------------------------------------
 
 
+def paired_ratio(samples: dict[str, list[float]], a: str, b: str) -> float:
+    """The median over rounds of a's time / b's in the same round (seconds apart: robust to a busy machine)."""
+    return statistics.median(x / y for x, y in zip(samples[a], samples[b]))
+
+
 def time_round_robin(solvers: dict, rounds: int, arg) -> dict[str, list[float]]:
     samples = {name: [] for name in solvers}
     for _ in range(rounds):
@@ -106,15 +113,19 @@ def single_shot(solvers: dict, rounds: int, problems: list[str]) -> tuple[dict, 
     slow = {n: r for n, r in working.items() if n.endswith(peers.PYBC_PYTHON_ENGINE)}
     fast = {n: r for n, r in working.items() if n not in slow}
     samples = time_round_robin(fast, rounds, peers.MV_FPS)
+    paired = {n: paired_ratio(samples, "coning", n) for n in samples if n != "coning"}
     samples.update(time_round_robin(slow, max(5, rounds // 20), peers.MV_FPS))  # pure Python: 30 ms a call
-    return {
+    out = {
         n: {
             "median_us": statistics.median(s) * 1e6,
             "runs": len(s),
             "compiled": not n.endswith(peers.PYBC_PYTHON_ENGINE) and n != "coning",
         }
         for n, s in samples.items()
-    }, rows
+    }
+    for n, r in paired.items():
+        out[n]["coning_paired_ratio"] = r  # coning / this solver, median of the per-round ratios
+    return out, rows
 
 
 # --- batch -------------------------------------------------------------------------------------
@@ -168,10 +179,15 @@ def cli_environments() -> dict[str, dict]:
     """ "warm": bytecode cached, as after a normal pip install (here in a private PYTHONPYCACHEPREFIX, so
     nothing is written into the source tree). "as run here": this shell's environment, when it forbids
     bytecode files (PYTHONDONTWRITEBYTECODE, as in this sandbox: coning's modules compile at every start)."""
-    base = dict(os.environ, XDG_CONFIG_HOME=_scratch("coning-bench-config-"))
+    base = dict(
+        os.environ, XDG_CONFIG_HOME=_scratch("coning-bench-config-"), CONING_CACHE_DIR=_scratch("coning-bench-cache-")
+    )
+    base.pop("CONING_CACHE", None)
     warm = {k: v for k, v in base.items() if k != "PYTHONDONTWRITEBYTECODE"}
     warm["PYTHONPYCACHEPREFIX"] = _scratch("coning-bench-pyc-")
-    envs = {"warm": warm}
+    # the file cache of derived values (coning.cli.cache) filled by the warm-up runs, as after a first run;
+    # and without it, as the very first run of a profile
+    envs = {"warm": warm, "no file cache": dict(warm, CONING_CACHE="off")}
     if os.environ.get("PYTHONDONTWRITEBYTECODE"):
         envs["as run here"] = base
     return envs
@@ -231,6 +247,8 @@ def cli(runs: int) -> dict:
         # the ratio within each round, where the two ran seconds apart: its median is robust to a busy machine
         paired = [a / b for a, b in zip(wall[("warm", label)], wall[("warm", base)])]
         out[label]["median_paired_ratio"] = statistics.median(paired)
+        paired = [a / b for a, b in zip(wall[("no file cache", label)], wall[("no file cache", base)])]
+        out[label]["median_paired_ratio_no_file_cache"] = statistics.median(paired)
     return out
 
 
@@ -360,12 +378,14 @@ def evaluate(single: dict | None, batch_res: dict | None, cli_res: dict, request
     if compiled:
         ours = single["coning"]["median_us"]
         best_name = min(compiled, key=compiled.get)
+        ratio = ours / compiled[best_name]
+        paired = single[best_name].get("coning_paired_ratio", ratio)
         targets.append(
             {
-                "target": "single shot no slower than the fastest compiled peer engine",
+                "target": f"single shot at most {TARGETS['single_ratio']}x the fastest compiled peer engine",
                 "measured": f"coning {ours:.0f} µs vs {best_name} {compiled[best_name]:.0f} µs "
-                f"(coning/peer = {ours / compiled[best_name]:.2f})",
-                "pass": ours <= compiled[best_name] * TARGETS["single_ratio"],
+                f"(coning/peer = {ratio:.2f}; paired {paired:.2f})",
+                "pass": paired <= TARGETS["single_ratio"],
             }
         )
     if batch_res:
@@ -388,12 +408,13 @@ def evaluate(single: dict | None, batch_res: dict | None, cli_res: dict, request
             )
     for label in RATIOS:
         v = cli_res[label]
-        r = v["ratio_to_import_typer"]
+        r = v["median_paired_ratio"]
         targets.append(
             {
-                "target": f"{label} within {TARGETS['start_up_ratio']}x of {TYPER} (aim {TARGETS['start_up_aim']}x)",
-                "measured": f"{r:.2f}x ({v['warm']:.0f} ms / {cli_res[TYPER]['warm']:.0f} ms; paired "
-                f"{v['median_paired_ratio']:.2f}x, CPU {v['cpu_ratio_to_import_typer']:.2f}x)",
+                "target": f"{label} within {TARGETS['start_up_ratio']}x of {TYPER} (median of paired runs)",
+                "measured": f"{r:.2f}x paired ({v['warm']:.0f} ms / {cli_res[TYPER]['warm']:.0f} ms = "
+                f"{v['ratio_to_import_typer']:.2f}x, CPU {v['cpu_ratio_to_import_typer']:.2f}x; without the file "
+                f"cache {v['median_paired_ratio_no_file_cache']:.2f}x)",
                 "pass": r <= TARGETS["start_up_ratio"],
             }
         )
@@ -415,6 +436,15 @@ def evaluate(single: dict | None, batch_res: dict | None, cli_res: dict, request
                 "measured": f"{gain:.0f}x ({requests['batch_ms_per_request']:.1f} ms vs "
                 f"{requests['separate_ms_per_request']:.1f} ms per request)",
                 "pass": gain >= TARGETS["batch_requests_gain"],
+            }
+        )
+        per = requests["batch_ms_per_request"]
+        targets.append(
+            {
+                "target": f"coning batch: a request in at most {TARGETS['batch_request_ms']:g} ms",
+                "measured": f"{per:.2f} ms ({per / TARGETS['batch_request_ms']:.2f}x the target; CPU "
+                f"{requests['batch_cpu_ms_per_request']:.2f} ms)",
+                "pass": per <= TARGETS["batch_request_ms"],
             }
         )
     return targets
@@ -453,24 +483,34 @@ def print_report(res: dict) -> None:
         f"{m['load_average_start'][0]:.2f}, at end {m['load_average_end'][0]:.2f}"
     )
     if res.get("single_shot"):
-        print("\nsingle shot, zero + table to 1000 yd (median µs; peer/coning > 1: coning is faster)")
+        print(
+            "\nsingle shot, zero + table to 1000 yd (median µs; coning/peer < 1: coning is faster; paired = the "
+            "median of the per-round ratios)"
+        )
         ours = res["single_shot"]["coning"]["median_us"]
-        print(f"  {'solver':38} {'µs':>9} {'peer/coning':>12}")
+        print(f"  {'solver':38} {'µs':>9} {'coning/peer':>12} {'paired':>8}")
         for name, v in sorted(res["single_shot"].items(), key=lambda kv: kv[1]["median_us"]):
             tag = "" if v["compiled"] or name == "coning" else " (pure Python)"
-            print(f"  {name + tag:38} {v['median_us']:9.0f} {v['median_us'] / ours:12.2f}")
+            paired = f"{v['coning_paired_ratio']:8.2f}" if "coning_paired_ratio" in v else f"{'':8}"
+            print(f"  {name + tag:38} {v['median_us']:9.0f} {ours / v['median_us']:12.2f} {paired}")
     b = res.get("batch")
     if b:
         print(f"\nbatch, {b['shots']:,} shots, zero + table each (µs per shot)")
         print(f"  {'coning batch (numpy)':38} {b['coning_us_per_shot']:9.2f}")
         for name, us in b["peers_looping_us_per_shot"].items():
             print(f"  {name + ' (loop)':38} {us:9.1f} {us / b['coning_us_per_shot']:11.0f}x")
-    modes = [m for m in ("warm", "as run here") if m in next(iter(res["cli"].values()))]
+    modes = [m for m in ("warm", "no file cache", "as run here") if m in next(iter(res["cli"].values()))]
     runs = next(iter(res["cli"].values()))["runs"]
     print(
         f"\nstart-up, end to end (median of {runs} round-robin runs, ms; warm = bytecode cached, as after pip "
         "install"
-        + ("; as run here = PYTHONDONTWRITEBYTECODE=1, coning compiled at every start" if len(modes) > 1 else "")
+        + "; no file cache = warm, CONING_CACHE=off: the derived values (the ScF fit's flight) computed, as at "
+        "a profile's first run"
+        + (
+            "; as run here = PYTHONDONTWRITEBYTECODE=1, coning compiled at every start"
+            if "as run here" in modes
+            else ""
+        )
         + "; CPU = the process's user + system time, warm)"
     )
     print(f"  {'command':38}" + "".join(f" {m:>12}" for m in modes) + f" {'CPU':>8} {'/ typer':>8}")
@@ -486,8 +526,9 @@ def print_report(res: dict) -> None:
     for label in RATIOS:
         v = res["cli"][label]
         print(
-            f"  {label}: {v['ratio_to_import_typer']:.2f}x `{TYPER}` (median of the per-round ratios "
-            f"{v['median_paired_ratio']:.2f}x; CPU time {v['cpu_ratio_to_import_typer']:.2f}x)"
+            f"  {label}: {v['median_paired_ratio']:.2f}x `{TYPER}` (median of the per-round ratios; of the "
+            f"medians {v['ratio_to_import_typer']:.2f}x; CPU time {v['cpu_ratio_to_import_typer']:.2f}x; without the "
+            f"file cache {v['median_paired_ratio_no_file_cache']:.2f}x)"
         )
     for label, ph in res.get("startup_phases", {}).items():
         print(
@@ -617,11 +658,22 @@ def main(argv=None) -> int:
     res["sixdof"] = sixdof_timing()
     start_up(res, args)
     res["targets"] = evaluate(single, res["batch"], res["cli"], res["batch_requests"])
+    sd = res["sixdof"]["median_s"]
     res["targets"].append(
         {
-            "target": "6-DoF: 0.5 s of flight in under 10 s",
-            "measured": f"{res['sixdof']['median_s']:.2f} s",
-            "pass": res["sixdof"]["median_s"] < 10,
+            "target": f"6-DoF: 0.5 s of flight in at most {TARGETS['sixdof_s']:g} s",
+            "measured": f"{sd:.3f} s ({sd / TARGETS['sixdof_s']:.2f}x the target; no peer: a time, not a ratio, "
+            "so it moves with the load)",
+            "pass": sd <= TARGETS["sixdof_s"],
+        }
+    )
+    ref = peers.REFERENCE_1000["drop_in"]
+    drop = acc["coning"]["drop_in"]
+    res["targets"].append(
+        {
+            "target": f"single shot: the 1000 yd drop within {TARGETS['drop_tolerance_in']} in of THEORY.md §2's",
+            "measured": f"{drop:.3f} in vs {ref:.2f} in ({drop - ref:+.3f} in)",
+            "pass": abs(drop - ref) <= TARGETS["drop_tolerance_in"],
         }
     )
     res["problems"] = problems

@@ -16,6 +16,10 @@ import pytest
 BIN = Path(sys.executable).parent / "coning"
 REFERENCE = Path(__file__).resolve().parents[1].parent / "shared" / "reference"  # beside the checkout
 
+# Runs that do not go through the fixtures below (library calls, cli.main directly) keep the file cache of
+# derived values (coning.cli.cache) off: the tests never read or write the user's cache directory.
+os.environ["CONING_CACHE"] = "off"
+
 
 def _command() -> list[str]:
     if BIN.exists():
@@ -68,6 +72,8 @@ def run_in_process(args, *, input=None, env=None, cwd=None) -> Completed:
 def _env(tmp_path, env_extra):
     env = dict(os.environ)
     env["XDG_CONFIG_HOME"] = str(tmp_path / "config")
+    env["CONING_CACHE_DIR"] = str(tmp_path / "cache")  # the file cache of derived values: never the user's
+    env.pop("CONING_CACHE", None)  # on, in that directory
     env.pop("NO_COLOR", None)
     env.pop("COLUMNS", None)
     return dict(env, **(env_extra or {}))

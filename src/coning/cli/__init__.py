@@ -12,6 +12,7 @@ from typing import Annotated, Optional
 import typer
 
 from .. import __version__
+from . import cache as _cache
 from .common import command_words, new_session, session
 
 APP_SETTINGS = dict(
@@ -168,6 +169,7 @@ def main(argv: Optional[list[str]] = None) -> int:
     interrupted). A broken pipe (``coning table | head -1``) ends quietly with 0."""
     args = sys.argv[1:] if argv is None else argv
     new_session()
+    _cache.install()
     _guard_streams()
     try:
         code = _run(args)

@@ -1,0 +1,165 @@
+"""The file cache of derived values (``coning.memo``'s second level) for the command line.
+
+A table's spin drift flies the modified point mass to fit the ScF, and the point mass to its zero and to
+Mach 1.2: milliseconds of every run that depend on the load alone. Each such flight is kept in a small JSON
+file in the user's cache directory (``$CONING_CACHE_DIR``, else ``$XDG_CACHE_HOME/coning``, else
+``~/.cache/coning``), named by a hash of the coning version, the state of its source files and the whole
+key (every input of the flight, ``memo``): a new profile, another coning or edited code finds no file.
+
+Never required: a missing, unreadable, corrupt or foreign file is a miss (the value is computed, and the
+file written anew); a directory that cannot be written leaves the values uncached; ``CONING_CACHE=off``
+switches it off. Files are written whole (a temporary file, then renamed), so a reader never sees half of
+one. Floats are written with ``repr`` and read back exactly: a cached value is the computed one to the bit.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from pathlib import Path
+
+from .. import __version__
+
+CACHE_ENV = "CONING_CACHE_DIR"
+SWITCH_ENV = "CONING_CACHE"  # "off" (or "0", "no"): no file cache
+FORMAT = 1  # of the files; part of every name
+
+
+def directory() -> Path:
+    """Where the cache lives: ``$CONING_CACHE_DIR``, ``$XDG_CACHE_HOME/coning`` or ``~/.cache/coning``."""
+    given = os.environ.get(CACHE_ENV)
+    if given:
+        return Path(given)
+    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
+    return Path(base) / "coning"
+
+
+def _hasher():
+    try:
+        from _blake2 import blake2b  # what hashlib uses, without loading OpenSSL (some ms of start-up)
+    except ImportError:  # pragma: no cover - another Python
+        from hashlib import blake2b
+    return blake2b
+
+
+def _code_state() -> str:
+    """The version and the size and time of every module of the physics: edited code misses the cache."""
+    here = Path(__file__).resolve().parent.parent
+    parts = [__version__, str(FORMAT)]
+    try:
+        with os.scandir(here) as entries:
+            for e in sorted(entries, key=lambda e: e.name):
+                if e.name.endswith(".py"):
+                    st = e.stat()
+                    parts.append(f"{e.name}:{st.st_size}:{st.st_mtime_ns}")
+    except OSError:
+        parts.append("unknown")
+    return "|".join(parts)
+
+
+# --- the values each kind holds, as JSON ------------------------------------------------------
+
+
+def _row(values):
+    from ..trajectory import Row
+
+    return Row(*values)
+
+
+def _trajectory(v):
+    from ..trajectory import Trajectory
+
+    return Trajectory(
+        elevation=v["elevation"],
+        rows=tuple(_row(r) for r in v["rows"]),
+        events=tuple(_row(r) for r in v["events"]),
+        dense=tuple(_row(r) for r in v["dense"]),
+        bore_windage=v["bore_windage"],
+    )
+
+
+def _mpm_flight(v):
+    from ..mpm import MpmFlight, MpmRow
+
+    return MpmFlight(elevation=v["elevation"], rows=tuple(MpmRow(*r) for r in v["rows"]))
+
+
+ENCODE = {
+    "zero": lambda x: float(x),
+    "transonic": lambda row: list(row),
+    "scf-fit-rows": lambda rows: [list(r) for r in rows],
+    "drift-flight": lambda t: {
+        "elevation": t.elevation,
+        "rows": [list(r) for r in t.rows],
+        "events": [list(r) for r in t.events],
+        "dense": [list(r) for r in t.dense],
+        "bore_windage": t.bore_windage,
+    },
+    "mpm": lambda f: {"elevation": f.elevation, "rows": [list(r) for r in f.rows]},
+}
+DECODE = {
+    "zero": float,
+    "transonic": _row,
+    "scf-fit-rows": lambda rows: tuple(_row(r) for r in rows),
+    "drift-flight": _trajectory,
+    "mpm": _mpm_flight,
+}
+
+
+class FileStore:
+    """``memo.STORE`` backed by one JSON file per value in ``root``."""
+
+    def __init__(self, root: Path):
+        self.root = root
+        self._state = None
+        self._blake2b = None
+
+    def _name(self, kind: str, key: str) -> tuple[Path, str]:
+        if self._state is None:
+            self._state = _code_state()
+            self._blake2b = _hasher()
+        digest = self._blake2b(f"{self._state}\0{kind}\0{key}".encode(), digest_size=20).hexdigest()
+        return self.root / f"{kind}-{digest}.json", digest
+
+    def get(self, kind: str, key: str):
+        if kind not in DECODE:
+            return None
+        path, digest = self._name(kind, key)
+        try:
+            with open(path, encoding="utf-8") as fh:
+                doc = json.load(fh)
+            if doc.get("id") != digest or doc.get("kind") != kind:
+                return None
+            return DECODE[kind](doc["value"])
+        except (OSError, ValueError, KeyError, TypeError, AttributeError):
+            return None  # absent, unreadable or corrupt: computed again and rewritten
+
+    def put(self, kind: str, key: str, value) -> None:
+        if kind not in ENCODE or value is None:
+            return
+        path, digest = self._name(kind, key)
+        tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+        try:
+            text = json.dumps({"id": digest, "kind": kind, "value": ENCODE[kind](value)})
+            self.root.mkdir(parents=True, exist_ok=True)
+            with open(tmp, "w", encoding="utf-8") as fh:
+                fh.write(text)
+            os.replace(tmp, path)
+        except (OSError, TypeError, ValueError):
+            try:
+                os.unlink(tmp)
+            except OSError:
+                pass
+
+
+def install() -> None:
+    """Plug the file cache into ``memo`` (at every command line: the environment says where, or
+    ``CONING_CACHE=off`` that there is none)."""
+    from .. import memo
+
+    if os.environ.get(SWITCH_ENV, "").strip().lower() in ("off", "0", "no", "false"):
+        memo.STORE = None
+        return
+    root = directory()
+    if not (isinstance(memo.STORE, FileStore) and memo.STORE.root == root):
+        memo.STORE = FileStore(root)
