@@ -58,10 +58,10 @@ def test_file_store_round_trip_is_exact(fresh, tmp_path):
     store = cache.FileStore(tmp_path / "c")
     values = {
         "zero": e,
-        "drift-flight": traj,
         "scf-fit-rows": traj.rows,
         "transonic": traj.rows[0],
-        "mpm": flight,
+        "mpm-fit": flight,
+        "toml": {"a": 1, "b": {"c": [1.5, -0.0, "x"], "d": True}},
     }
     for kind, value in values.items():
         assert store.get(kind, "key") is None
@@ -70,29 +70,32 @@ def test_file_store_round_trip_is_exact(fresh, tmp_path):
         assert store.get(kind, "other key") is None
     assert store.get("profile", "key") is None  # kinds it cannot write are not cached
     store.put("profile", "key", object())
+    store.put("drift-flight", "key", traj)  # depends on the ranges asked for: the process's memory only
+    store.put("toml", "dated", {"when": __import__("datetime").date(2026, 1, 1)})  # not JSON: not cached
+    assert store.get("toml", "dated") is None
     assert sorted(p.name.split("-")[0] for p in (tmp_path / "c").iterdir()) == [
-        "drift",
         "mpm",
         "scf",
+        "toml",
         "transonic",
         "zero",
     ]
 
 
 def test_corrupt_or_foreign_files_are_misses(fresh, tmp_path):
-    e, traj, _ = _flights()
+    _, _, flight = _flights()
     store = cache.FileStore(tmp_path / "c")
-    store.put("drift-flight", "key", traj)
+    store.put("mpm-fit", "key", flight)
     (path,) = (tmp_path / "c").iterdir()
     path.write_text('{"id": "', encoding="utf-8")
-    assert store.get("drift-flight", "key") is None
-    doc = {"id": "someone else's", "kind": "drift-flight", "value": {}}
+    assert store.get("mpm-fit", "key") is None
+    doc = {"id": "someone else's", "kind": "mpm-fit", "value": {}}
     path.write_text(json.dumps(doc), encoding="utf-8")
-    assert store.get("drift-flight", "key") is None
-    path.write_text(json.dumps({"id": path.stem.split("-")[-1], "kind": "drift-flight", "value": [1]}), "utf-8")
-    assert store.get("drift-flight", "key") is None  # the right name, a value of the wrong shape
-    store.put("drift-flight", "key", traj)  # written anew
-    assert store.get("drift-flight", "key") == traj
+    assert store.get("mpm-fit", "key") is None
+    path.write_text(json.dumps({"id": path.stem.split("-")[-1], "kind": "mpm-fit", "value": [1]}), "utf-8")
+    assert store.get("mpm-fit", "key") is None  # the right name, a value of the wrong shape
+    store.put("mpm-fit", "key", flight)  # written anew
+    assert store.get("mpm-fit", "key") == flight
 
 
 def test_unwritable_directory_is_no_error(fresh, tmp_path):

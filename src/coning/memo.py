@@ -40,6 +40,19 @@ def remember(kind: str, key: str, compute):
     return value
 
 
+def stored(kind: str, key: str, compute):
+    """``compute()`` through the second level alone (a fresh value every call, for values the caller
+    changes, such as a decoded TOML document): the store's copy if it has one, else computed and stored."""
+    store = STORE
+    if store is None:
+        return compute()
+    value = store.get(kind, key)
+    if value is None:
+        value = compute()
+        store.put(kind, key, value)
+    return value
+
+
 def forget() -> None:
     """Drop every remembered value (tests; a long-lived process that wants the memory back)."""
     _VALUES.clear()

@@ -11,7 +11,6 @@ import errno
 import math
 import os
 import re
-import tomllib
 from dataclasses import replace
 from pathlib import Path
 from typing import Any
@@ -1578,6 +1577,8 @@ def read_text(ref: str | None) -> tuple[str, str]:
 
 
 def decode(source: str, text: str) -> dict:
+    import tomllib  # here: a profile decoded before (``memo.stored``) needs no TOML parser
+
     try:
         return tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
@@ -1593,7 +1594,7 @@ def load(
     source, text = read_text(ref)
 
     def parsed() -> Profile:
-        data = decode(source, text)
+        data = _memo.stored("toml", text, lambda: decode(source, text))
         if not truing:
             data.pop("truing", None)
         origins = {}

@@ -504,7 +504,7 @@ def drift(
         fit_only = "mpm" not in methods
         mpm_ranges = sorted(set(fit_at) if fit_only else set(flown) | set(fit_at))
         flight = _memo.remember(
-            "mpm",
+            "mpm-fit" if fit_only else "mpm-rows",  # the file cache keeps the first: one per load
             f"{calm!r} {key_mdl} {mpm_ranges!r} {m.spin!r} {sign!r} {elevation!r} {scale!r}",
             lambda: _mpm.solve(
                 calm, mdl, mpm_ranges, spin0=m.spin, twist_sign=sign, elevation=elevation, sg_scale=scale

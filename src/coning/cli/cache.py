@@ -1,8 +1,9 @@
 """The file cache of derived values (``coning.memo``'s second level) for the command line.
 
-A table's spin drift flies the modified point mass to fit the ScF, and the point mass to its zero and to
-Mach 1.2: milliseconds of every run that depend on the load alone. Each such flight is kept in a small JSON
-file in the user's cache directory (``$CONING_CACHE_DIR``, else ``$XDG_CACHE_HOME/coning``, else
+A table's spin drift flies the modified point mass to fit the ScF, and the point mass to its zero, to Mach
+1.2 and to the ScF's fit ranges; and every run decodes its profile's TOML. These depend on the load alone
+(not on the ranges or the wind asked for: what does is remembered in the process only, so the directory
+holds a few files per load). Each is kept in a small JSON file in the user's cache directory (``$CONING_CACHE_DIR``, else ``$XDG_CACHE_HOME/coning``, else
 ``~/.cache/coning``), named by a hash of the coning version, the state of its source files and the whole
 key (every input of the flight, ``memo``): a new profile, another coning or edited code finds no file.
 
@@ -66,18 +67,6 @@ def _row(values):
     return Row(*values)
 
 
-def _trajectory(v):
-    from ..trajectory import Trajectory
-
-    return Trajectory(
-        elevation=v["elevation"],
-        rows=tuple(_row(r) for r in v["rows"]),
-        events=tuple(_row(r) for r in v["events"]),
-        dense=tuple(_row(r) for r in v["dense"]),
-        bore_windage=v["bore_windage"],
-    )
-
-
 def _mpm_flight(v):
     from ..mpm import MpmFlight, MpmRow
 
@@ -85,24 +74,18 @@ def _mpm_flight(v):
 
 
 ENCODE = {
+    "toml": lambda doc: doc,  # a decoded profile: JSON holds what TOML does but dates (those are not cached)
     "zero": lambda x: float(x),
     "transonic": lambda row: list(row),
     "scf-fit-rows": lambda rows: [list(r) for r in rows],
-    "drift-flight": lambda t: {
-        "elevation": t.elevation,
-        "rows": [list(r) for r in t.rows],
-        "events": [list(r) for r in t.events],
-        "dense": [list(r) for r in t.dense],
-        "bore_windage": t.bore_windage,
-    },
-    "mpm": lambda f: {"elevation": f.elevation, "rows": [list(r) for r in f.rows]},
+    "mpm-fit": lambda f: {"elevation": f.elevation, "rows": [list(r) for r in f.rows]},
 }
 DECODE = {
+    "toml": lambda doc: doc if isinstance(doc, dict) else None,
     "zero": float,
     "transonic": _row,
     "scf-fit-rows": lambda rows: tuple(_row(r) for r in rows),
-    "drift-flight": _trajectory,
-    "mpm": _mpm_flight,
+    "mpm-fit": _mpm_flight,
 }
 
 
