@@ -131,6 +131,7 @@ def _interpolator(machs: tuple[float, ...], cds: tuple[float, ...], scale: float
             k = top
         return intercept[k] + slope[k] * mach
 
+    cd.uniform = (inv_q, shift, intercept, slope, top)  # for a caller that writes the lookup out (trajectory)
     return cd
 
 

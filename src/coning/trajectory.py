@@ -175,8 +175,9 @@ def make_rates(k_drag, cd, v_wind, gx, gy, sin_look, cos_look, rho0, a0, t0, sqr
             return (inv, vy * inv, vz * inv, (gx - k * ux) * inv, (gy - k * uy) * inv, -k * uz * inv)
 
         def rk4(x, s, h):
-            """``rk4_step(rates, x, s, h)`` with the four ``rates`` written out: the same arithmetic in the
-            same order (so the same numbers to the last bit), without four calls and their tuples."""
+            """``rk4_step(rates, x, s, h)`` with the four ``rates`` and the drag table's lookup (``cd``, an
+            even-grid ``drag.interpolator``) written out: the same arithmetic in the same order (so the same
+            numbers to the last bit), without the calls and their tuples."""
             t, y, z, vx, vy, vz = s
             h2 = 0.5 * h
             # stage a at (x, s)
@@ -185,7 +186,13 @@ def make_rates(k_drag, cd, v_wind, gx, gy, sin_look, cos_look, rho0, a0, t0, sqr
             uz = vz - wz
             u = sqrt(ux * ux + uy * uy + uz * uz)
             ratio = 1.0 - lapse_t * (x * sin_look + y * cos_look)
-            k = k_rho * ratio**DENSITY_EXPONENT * cd(u / (a0 * sqrt(ratio))) * u
+            m = u / (a0 * sqrt(ratio))
+            j = int(m * inv_q + shift)
+            if j < 0:
+                j = 0
+            elif j > top:
+                j = top
+            k = k_rho * ratio**DENSITY_EXPONENT * (intercept[j] + slope[j] * m) * u
             a0_ = 1.0 / vx
             a1, a2, a3, a4, a5 = vy * a0_, vz * a0_, (gx - k * ux) * a0_, (gy - k * uy) * a0_, -k * uz * a0_
             # stage b at the midpoint along a
@@ -196,7 +203,13 @@ def make_rates(k_drag, cd, v_wind, gx, gy, sin_look, cos_look, rho0, a0, t0, sqr
             uz = bvz - wz
             u = sqrt(ux * ux + uy * uy + uz * uz)
             ratio = 1.0 - lapse_t * (xm * sin_look + by * cos_look)
-            k = k_rho * ratio**DENSITY_EXPONENT * cd(u / (a0 * sqrt(ratio))) * u
+            m = u / (a0 * sqrt(ratio))
+            j = int(m * inv_q + shift)
+            if j < 0:
+                j = 0
+            elif j > top:
+                j = top
+            k = k_rho * ratio**DENSITY_EXPONENT * (intercept[j] + slope[j] * m) * u
             b0 = 1.0 / bvx
             b1, b2, b3, b4, b5 = bvy * b0, bvz * b0, (gx - k * ux) * b0, (gy - k * uy) * b0, -k * uz * b0
             # stage c at the midpoint along b
@@ -206,7 +219,13 @@ def make_rates(k_drag, cd, v_wind, gx, gy, sin_look, cos_look, rho0, a0, t0, sqr
             uz = cvz - wz
             u = sqrt(ux * ux + uy * uy + uz * uz)
             ratio = 1.0 - lapse_t * (xm * sin_look + cy * cos_look)
-            k = k_rho * ratio**DENSITY_EXPONENT * cd(u / (a0 * sqrt(ratio))) * u
+            m = u / (a0 * sqrt(ratio))
+            j = int(m * inv_q + shift)
+            if j < 0:
+                j = 0
+            elif j > top:
+                j = top
+            k = k_rho * ratio**DENSITY_EXPONENT * (intercept[j] + slope[j] * m) * u
             c0 = 1.0 / cvx
             c1, c2, c3, c4, c5 = cvy * c0, cvz * c0, (gx - k * ux) * c0, (gy - k * uy) * c0, -k * uz * c0
             # stage d at the end along c
@@ -216,7 +235,13 @@ def make_rates(k_drag, cd, v_wind, gx, gy, sin_look, cos_look, rho0, a0, t0, sqr
             uz = dvz - wz
             u = sqrt(ux * ux + uy * uy + uz * uz)
             ratio = 1.0 - lapse_t * ((x + h) * sin_look + dy * cos_look)
-            k = k_rho * ratio**DENSITY_EXPONENT * cd(u / (a0 * sqrt(ratio))) * u
+            m = u / (a0 * sqrt(ratio))
+            j = int(m * inv_q + shift)
+            if j < 0:
+                j = 0
+            elif j > top:
+                j = top
+            k = k_rho * ratio**DENSITY_EXPONENT * (intercept[j] + slope[j] * m) * u
             d0 = 1.0 / dvx
             h6 = h / 6.0
             return (
@@ -228,7 +253,10 @@ def make_rates(k_drag, cd, v_wind, gx, gy, sin_look, cos_look, rho0, a0, t0, sqr
                 vz + h6 * (a5 + 2.0 * (b5 + c5) + -k * uz * d0),
             )
 
-        rates.rk4 = rk4
+        uniform = getattr(cd, "uniform", None)
+        if uniform is not None:  # else (a BC band, a drag scale, an uneven table) the generic step
+            inv_q, shift, intercept, slope, top = uniform
+            rates.rk4 = rk4
         return rates
 
     ox, oy, oz = (2.0 * o for o in omega)
