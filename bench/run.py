@@ -44,7 +44,7 @@ CONING = [str(BIN / "coning")] if (BIN / "coning").exists() else [sys.executable
 
 TARGETS = {
     "single_ratio": 0.8,  # coning / the fastest compiled peer engine, same run (issue 26)
-    "drop_tolerance_in": 0.05,  # the 1000 yd drop against THEORY.md §2's
+    "drop_tolerance_in": 0.05,  # the 1000 yd drop against docs/physics.md §2's
     "batch_us": 10.0,
     "batch_vs_peer": 20.0,
     "start_up_ratio": 1.3,  # coning table / jump over `python -c "import typer"`, paired runs
@@ -671,7 +671,7 @@ def main(argv=None) -> int:
     drop = acc["coning"]["drop_in"]
     res["targets"].append(
         {
-            "target": f"single shot: the 1000 yd drop within {TARGETS['drop_tolerance_in']} in of THEORY.md §2's",
+            "target": f"single shot: the 1000 yd drop within {TARGETS['drop_tolerance_in']} in of docs/physics.md §2's",
             "measured": f"{drop:.3f} in vs {ref:.2f} in ({drop - ref:+.3f} in)",
             "pass": abs(drop - ref) <= TARGETS["drop_tolerance_in"],
         }
