@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import json
 import os
+import sys
 from pathlib import Path
 
 from .. import __version__
@@ -44,9 +45,10 @@ def _hasher():
 
 
 def _code_state() -> str:
-    """The version and the size and time of every module of the physics: edited code misses the cache."""
+    """coning's and Python's versions and the size and time of every top-level module (the physics, the
+    profile parser): edited code misses the cache."""
     here = Path(__file__).resolve().parent.parent
-    parts = [__version__, str(FORMAT)]
+    parts = [__version__, str(FORMAT), sys.version.split()[0]]
     try:
         with os.scandir(here) as entries:
             for e in sorted(entries, key=lambda e: e.name):
