@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import math
 import weakref
+from bisect import bisect_right
 from dataclasses import field
 from functools import cache
 from typing import NamedTuple
@@ -309,6 +310,40 @@ class AeroValues(NamedTuple):
 _VALUES: dict[int, object] = {}  # id(model) -> its values function, while the model lives
 
 
+def merged_lines(lines: list):
+    """``mach -> [line(mach) for line in lines]`` for broken lines of ``drag._segments`` (``.knots``), with one
+    search for all: the union of their Mach points cuts the axis into intervals on each of which every line is
+    one of its own segments (or held at an end value), found once here. Each value is the line's own
+    ``c[k] + slope[k] (M - m[k])`` (or end value), so the same number to the last bit. None if a line has no
+    knots."""
+    if not lines or any(getattr(line, "knots", None) is None for line in lines):
+        return None
+    cuts = sorted({x for line in lines for x in line.knots[0]})
+    table = []
+    for j in range(-1, len(cuts)):
+        left = cuts[j] if j >= 0 else -math.inf
+        right = cuts[j + 1] if j + 1 < len(cuts) else math.inf
+        specs = []
+        for line in lines:
+            m, c, slope = line.knots
+            if right <= m[0]:  # below the line's first point: held (``mach <= lo``)
+                specs.append((c[0], None, 0.0))
+            elif left >= m[-1]:  # at or beyond its last: held
+                specs.append((c[-1], None, 0.0))
+            else:  # m[0] <= left < right <= m[-1]: one segment
+                k = min(bisect_right(m, left) - 1, len(m) - 2)
+                specs.append((c[k], slope[k], m[k]))
+        table.append(tuple(specs))
+
+    def at(mach: float) -> list[float]:
+        out = []
+        for c, s, m0 in table[bisect_right(cuts, mach)]:
+            out.append(c if s is None else c + s * (mach - m0))
+        return out
+
+    return at
+
+
 def _values_fn(model: AeroModel):
     """The function behind ``AeroModel.at`` and ``AeroModel.values``: each coefficient from its one source
     (a measured column's broken line, else the estimate), the lookups done once."""
@@ -321,6 +356,14 @@ def _values_fn(model: AeroModel):
     line_cd0, line_cla, line_cma = lines.get("cd0"), lines.get("cl_alpha"), lines.get("cm_alpha")
     line_cda2, line_cmq, line_clp = lines.get("cd_alpha2"), lines.get("cmq_cmad"), lines.get("clp")
     line_cmpa, line_cnpa = lines.get("cmpa"), lines.get("cnpa")
+    measured = [c for c in _COLUMNS if lines.get(c) is not None]
+    merged = merged_lines([lines[c] for c in measured])
+    if merged is not None:  # the measured columns in one search (``merged_lines``); the same numbers
+        fast = _merged_values(merged, measured, model, bullet)
+        if fast is not None:
+            _VALUES[id(model)] = fast
+            weakref.finalize(model, _VALUES.pop, id(model), None)
+            return fast
     cd0_line = line_cd0 if line_cd0 is not None else drag_cd0_line(bullet)
     cm_miller, muzzle_mach = model.cm_alpha_miller, model.muzzle_mach
     length_cal = bullet.length_cal
@@ -359,6 +402,41 @@ def _values_fn(model: AeroModel):
 
     _VALUES[id(model)] = values
     weakref.finalize(model, _VALUES.pop, id(model), None)
+    return values
+
+
+_COLUMNS = ("cd0", "cl_alpha", "cm_alpha", "cd_alpha2", "cmq_cmad", "clp", "cmpa", "cnpa")
+
+
+def _merged_values(merged, measured: list[str], model: AeroModel, bullet: Bullet):
+    """``_values_fn``'s function when every coefficient it needs comes from a measured column or needs no
+    Mach lookup of its own: the measured ones in one search. None (the general function) when CLα, CMα or
+    CDα² would be estimated."""
+    if not {"cl_alpha", "cm_alpha", "cd_alpha2"} <= set(measured):
+        return None
+    at = {c: k for k, c in enumerate(measured)}
+    i_cla, i_cma, i_cda2 = at["cl_alpha"], at["cm_alpha"], at["cd_alpha2"]
+    i_cd0, i_cmq, i_clp = at.get("cd0", -1), at.get("cmq_cmad", -1), at.get("clp", -1)
+    i_cmpa, i_cnpa = at.get("cmpa", -1), at.get("cnpa", -1)
+    cd0_line = drag_cd0_line(bullet) if i_cd0 < 0 else None
+    typical_clp = _tabulated(*TYPICAL_CLP)
+    ix, iy = model.ix, model.iy
+
+    def values(mach: float) -> AeroValues:
+        v = merged(mach)
+        return AeroValues(
+            v[i_cd0] if i_cd0 >= 0 else cd0_line(mach),
+            v[i_cla],
+            v[i_cma],
+            v[i_cda2],
+            v[i_cmq] if i_cmq >= 0 else None,
+            v[i_clp] if i_clp >= 0 else typical_clp(mach),
+            v[i_cmpa] if i_cmpa >= 0 else None,
+            v[i_cnpa] if i_cnpa >= 0 else 0.0,
+            ix,
+            iy,
+        )
+
     return values
 
 

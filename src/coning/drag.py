@@ -107,6 +107,7 @@ def _segments(m: list[float], c: list[float]):
             k = last
         return c[k] + slope[k] * (mach - m[k])
 
+    cd.knots = (m, c, slope)  # for a caller that looks up several lines at once (aero.merged_lines)
     return cd
 
 
