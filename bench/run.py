@@ -259,10 +259,12 @@ import typer
 t1 = time.perf_counter()
 from coning import cli
 t2 = time.perf_counter()
+cli.command_of(cli._app_for(sys.argv[1:]))  # the one command's click tree, kept for cli.main
+t3 = time.perf_counter()
 with contextlib.redirect_stdout(io.StringIO()):
     cli.main(sys.argv[1:])
-t3 = time.perf_counter()
-print((t1 - t0) * 1e3, (t2 - t1) * 1e3, (t3 - t2) * 1e3)
+t4 = time.perf_counter()
+print((t1 - t0) * 1e3, (t2 - t1) * 1e3, (t3 - t2) * 1e3, (t4 - t3) * 1e3)
 """
 
 
@@ -276,10 +278,16 @@ def startup_phases(env: dict, runs: int = 9) -> dict:
         for _ in range(runs):
             p = subprocess.run([sys.executable, "-c", _PHASES, *args], capture_output=True, text=True, env=env)
             if p.returncode == 0:
-                rows.append([float(v) for v in p.stdout.split()[-3:]])
+                rows.append([float(v) for v in p.stdout.split()[-4:]])
         if rows:
-            typer_ms, cli_ms, main_ms = (statistics.median(col) for col in zip(*rows))
-            out[label] = {"import_typer_ms": typer_ms, "import_coning_cli_ms": cli_ms, "command_ms": main_ms}
+            typer_ms, cli_ms, tree_ms, work_ms = (statistics.median(col) for col in zip(*rows))
+            out[label] = {
+                "import_typer_ms": typer_ms,
+                "import_coning_cli_ms": cli_ms,
+                "click_tree_ms": tree_ms,
+                "work_ms": work_ms,  # parsing, the command's own imports, the computation and the output
+                "command_ms": tree_ms + work_ms,
+            }
     return out
 
 
@@ -533,8 +541,8 @@ def print_report(res: dict) -> None:
     for label, ph in res.get("startup_phases", {}).items():
         print(
             f"  split of {label} (warm, in-process): import typer {ph['import_typer_ms']:.1f}, "
-            f"import coning.cli {ph['import_coning_cli_ms']:.1f}, cli.main (the command's click tree, imports "
-            f"and work) {ph['command_ms']:.1f} ms"
+            f"import coning.cli {ph['import_coning_cli_ms']:.1f}, the command's click tree {ph['click_tree_ms']:.1f}, "
+            f"its work (parsing, its imports, the computation, the output) {ph['work_ms']:.1f} ms"
         )
     rq = res.get("batch_requests")
     if rq:

@@ -15,7 +15,6 @@ one. Floats are written with ``repr`` and read back exactly: a cached value is t
 
 from __future__ import annotations
 
-import json
 import os
 import sys
 from pathlib import Path
@@ -109,6 +108,8 @@ class FileStore:
     def get(self, kind: str, key: str):
         if kind not in DECODE:
             return None
+        import json  # here: a text table need not import it
+
         path, digest = self._name(kind, key)
         try:
             with open(path, encoding="utf-8") as fh:
@@ -122,6 +123,8 @@ class FileStore:
     def put(self, kind: str, key: str, value) -> None:
         if kind not in ENCODE or value is None:
             return
+        import json
+
         path, digest = self._name(kind, key)
         tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
         try:
