@@ -43,12 +43,14 @@ BIN = Path(sys.executable).parent
 CONING = [str(BIN / "coning")] if (BIN / "coning").exists() else [sys.executable, "-m", "coning"]
 
 TARGETS = {
-    "single_ratio": 1.0,
+    "single_ratio": 0.8,  # coning / the fastest compiled peer engine, same run (issue 26)
+    "drop_tolerance_in": 0.05,  # the 1000 yd drop against docs/physics.md §2's
     "batch_us": 10.0,
     "batch_vs_peer": 20.0,
-    "start_up_ratio": 1.5,
-    "start_up_aim": 1.3,
-    "batch_requests_gain": 5.0,
+    "start_up_ratio": 1.3,  # coning table / jump over `python -c "import typer"`, paired runs
+    "batch_request_ms": 2.0,
+    "batch_requests_gain": 50.0,
+    "sixdof_s": 0.3,  # 0.5 s of flight
 }
 
 
@@ -80,6 +82,11 @@ def machine() -> dict:
 # --- single shot -------------------------------------------------------------------------------
 
 
+def paired_ratio(samples: dict[str, list[float]], a: str, b: str) -> float:
+    """The median over rounds of a's time / b's in the same round (seconds apart: robust to a busy machine)."""
+    return statistics.median(x / y for x, y in zip(samples[a], samples[b]))
+
+
 def time_round_robin(solvers: dict, rounds: int, arg) -> dict[str, list[float]]:
     samples = {name: [] for name in solvers}
     for _ in range(rounds):
@@ -106,15 +113,19 @@ def single_shot(solvers: dict, rounds: int, problems: list[str]) -> tuple[dict, 
     slow = {n: r for n, r in working.items() if n.endswith(peers.PYBC_PYTHON_ENGINE)}
     fast = {n: r for n, r in working.items() if n not in slow}
     samples = time_round_robin(fast, rounds, peers.MV_FPS)
+    paired = {n: paired_ratio(samples, "coning", n) for n in samples if n != "coning"}
     samples.update(time_round_robin(slow, max(5, rounds // 20), peers.MV_FPS))  # pure Python: 30 ms a call
-    return {
+    out = {
         n: {
             "median_us": statistics.median(s) * 1e6,
             "runs": len(s),
             "compiled": not n.endswith(peers.PYBC_PYTHON_ENGINE) and n != "coning",
         }
         for n, s in samples.items()
-    }, rows
+    }
+    for n, r in paired.items():
+        out[n]["coning_paired_ratio"] = r  # coning / this solver, median of the per-round ratios
+    return out, rows
 
 
 # --- batch -------------------------------------------------------------------------------------
@@ -168,11 +179,19 @@ def cli_environments() -> dict[str, dict]:
     """ "warm": bytecode cached, as after a normal pip install (here in a private PYTHONPYCACHEPREFIX, so
     nothing is written into the source tree). "as run here": this shell's environment, when it forbids
     bytecode files (PYTHONDONTWRITEBYTECODE, as in this sandbox: coning's modules compile at every start)."""
-    base = dict(os.environ, XDG_CONFIG_HOME=_scratch("coning-bench-config-"))
+    base = dict(
+        os.environ, XDG_CONFIG_HOME=_scratch("coning-bench-config-"), CONING_CACHE_DIR=_scratch("coning-bench-cache-")
+    )
+    base.pop("CONING_CACHE", None)
     warm = {k: v for k, v in base.items() if k != "PYTHONDONTWRITEBYTECODE"}
     warm["PYTHONPYCACHEPREFIX"] = _scratch("coning-bench-pyc-")
-    # the same, with records.py's fast dataclass path off: what records.py saves (docs/architecture.md)
-    envs = {"warm": warm, "std dataclasses": dict(warm, CONING_STD_DATACLASSES="1")}
+    # records.py's fast dataclass path off: what records.py saves (docs/architecture.md); and the file cache of
+    # derived values (coning.cli.cache) off, as the very first run of a profile (the warm-up runs fill it)
+    envs = {
+        "warm": warm,
+        "std dataclasses": dict(warm, CONING_STD_DATACLASSES="1"),
+        "no file cache": dict(warm, CONING_CACHE="off"),
+    }
     if os.environ.get("PYTHONDONTWRITEBYTECODE"):
         envs["as run here"] = base
     return envs
@@ -232,6 +251,8 @@ def cli(runs: int) -> dict:
         # the ratio within each round, where the two ran seconds apart: its median is robust to a busy machine
         paired = [a / b for a, b in zip(wall[("warm", label)], wall[("warm", base)])]
         out[label]["median_paired_ratio"] = statistics.median(paired)
+        paired = [a / b for a, b in zip(wall[("no file cache", label)], wall[("no file cache", base)])]
+        out[label]["median_paired_ratio_no_file_cache"] = statistics.median(paired)
     return out
 
 
@@ -242,10 +263,12 @@ import typer
 t1 = time.perf_counter()
 from coning import cli
 t2 = time.perf_counter()
+cli.command_of(cli._app_for(sys.argv[1:]))  # the one command's click tree, kept for cli.main
+t3 = time.perf_counter()
 with contextlib.redirect_stdout(io.StringIO()):
     cli.main(sys.argv[1:])
-t3 = time.perf_counter()
-print((t1 - t0) * 1e3, (t2 - t1) * 1e3, (t3 - t2) * 1e3)
+t4 = time.perf_counter()
+print((t1 - t0) * 1e3, (t2 - t1) * 1e3, (t3 - t2) * 1e3, (t4 - t3) * 1e3)
 """
 
 
@@ -259,10 +282,16 @@ def startup_phases(env: dict, runs: int = 9) -> dict:
         for _ in range(runs):
             p = subprocess.run([sys.executable, "-c", _PHASES, *args], capture_output=True, text=True, env=env)
             if p.returncode == 0:
-                rows.append([float(v) for v in p.stdout.split()[-3:]])
+                rows.append([float(v) for v in p.stdout.split()[-4:]])
         if rows:
-            typer_ms, cli_ms, main_ms = (statistics.median(col) for col in zip(*rows))
-            out[label] = {"import_typer_ms": typer_ms, "import_coning_cli_ms": cli_ms, "command_ms": main_ms}
+            typer_ms, cli_ms, tree_ms, work_ms = (statistics.median(col) for col in zip(*rows))
+            out[label] = {
+                "import_typer_ms": typer_ms,
+                "import_coning_cli_ms": cli_ms,
+                "click_tree_ms": tree_ms,
+                "work_ms": work_ms,  # parsing, the command's own imports, the computation and the output
+                "command_ms": tree_ms + work_ms,
+            }
     return out
 
 
@@ -361,12 +390,14 @@ def evaluate(single: dict | None, batch_res: dict | None, cli_res: dict, request
     if compiled:
         ours = single["coning"]["median_us"]
         best_name = min(compiled, key=compiled.get)
+        ratio = ours / compiled[best_name]
+        paired = single[best_name].get("coning_paired_ratio", ratio)
         targets.append(
             {
-                "target": "single shot no slower than the fastest compiled peer engine",
+                "target": f"single shot at most {TARGETS['single_ratio']}x the fastest compiled peer engine",
                 "measured": f"coning {ours:.0f} µs vs {best_name} {compiled[best_name]:.0f} µs "
-                f"(coning/peer = {ours / compiled[best_name]:.2f})",
-                "pass": ours <= compiled[best_name] * TARGETS["single_ratio"],
+                f"(coning/peer = {ratio:.2f}; paired {paired:.2f})",
+                "pass": paired <= TARGETS["single_ratio"],
             }
         )
     if batch_res:
@@ -389,12 +420,13 @@ def evaluate(single: dict | None, batch_res: dict | None, cli_res: dict, request
             )
     for label in RATIOS:
         v = cli_res[label]
-        r = v["ratio_to_import_typer"]
+        r = v["median_paired_ratio"]
         targets.append(
             {
-                "target": f"{label} within {TARGETS['start_up_ratio']}x of {TYPER} (aim {TARGETS['start_up_aim']}x)",
-                "measured": f"{r:.2f}x ({v['warm']:.0f} ms / {cli_res[TYPER]['warm']:.0f} ms; paired "
-                f"{v['median_paired_ratio']:.2f}x, CPU {v['cpu_ratio_to_import_typer']:.2f}x)",
+                "target": f"{label} within {TARGETS['start_up_ratio']}x of {TYPER} (median of paired runs)",
+                "measured": f"{r:.2f}x paired ({v['warm']:.0f} ms / {cli_res[TYPER]['warm']:.0f} ms = "
+                f"{v['ratio_to_import_typer']:.2f}x, CPU {v['cpu_ratio_to_import_typer']:.2f}x; without the file "
+                f"cache {v['median_paired_ratio_no_file_cache']:.2f}x)",
                 "pass": r <= TARGETS["start_up_ratio"],
             }
         )
@@ -416,6 +448,15 @@ def evaluate(single: dict | None, batch_res: dict | None, cli_res: dict, request
                 "measured": f"{gain:.0f}x ({requests['batch_ms_per_request']:.1f} ms vs "
                 f"{requests['separate_ms_per_request']:.1f} ms per request)",
                 "pass": gain >= TARGETS["batch_requests_gain"],
+            }
+        )
+        per = requests["batch_ms_per_request"]
+        targets.append(
+            {
+                "target": f"coning batch: a request in at most {TARGETS['batch_request_ms']:g} ms",
+                "measured": f"{per:.2f} ms ({per / TARGETS['batch_request_ms']:.2f}x the target; CPU "
+                f"{requests['batch_cpu_ms_per_request']:.2f} ms)",
+                "pass": per <= TARGETS["batch_request_ms"],
             }
         )
     return targets
@@ -454,24 +495,32 @@ def print_report(res: dict) -> None:
         f"{m['load_average_start'][0]:.2f}, at end {m['load_average_end'][0]:.2f}"
     )
     if res.get("single_shot"):
-        print("\nsingle shot, zero + table to 1000 yd (median µs; peer/coning > 1: coning is faster)")
+        print(
+            "\nsingle shot, zero + table to 1000 yd (median µs; coning/peer < 1: coning is faster; paired = the "
+            "median of the per-round ratios)"
+        )
         ours = res["single_shot"]["coning"]["median_us"]
-        print(f"  {'solver':38} {'µs':>9} {'peer/coning':>12}")
+        print(f"  {'solver':38} {'µs':>9} {'coning/peer':>12} {'paired':>8}")
         for name, v in sorted(res["single_shot"].items(), key=lambda kv: kv[1]["median_us"]):
             tag = "" if v["compiled"] or name == "coning" else " (pure Python)"
-            print(f"  {name + tag:38} {v['median_us']:9.0f} {v['median_us'] / ours:12.2f}")
+            paired = f"{v['coning_paired_ratio']:8.2f}" if "coning_paired_ratio" in v else f"{'':8}"
+            print(f"  {name + tag:38} {v['median_us']:9.0f} {ours / v['median_us']:12.2f} {paired}")
     b = res.get("batch")
     if b:
         print(f"\nbatch, {b['shots']:,} shots, zero + table each (µs per shot)")
         print(f"  {'coning batch (numpy)':38} {b['coning_us_per_shot']:9.2f}")
         for name, us in b["peers_looping_us_per_shot"].items():
             print(f"  {name + ' (loop)':38} {us:9.1f} {us / b['coning_us_per_shot']:11.0f}x")
-    modes = [m for m in ("warm", "std dataclasses", "as run here") if m in next(iter(res["cli"].values()))]
+    modes = [
+        m for m in ("warm", "std dataclasses", "no file cache", "as run here") if m in next(iter(res["cli"].values()))
+    ]
     runs = next(iter(res["cli"].values()))["runs"]
     print(
         f"\nstart-up, end to end (median of {runs} round-robin runs, ms; warm = bytecode cached, as after pip "
         "install"
         + "; std dataclasses = warm with CONING_STD_DATACLASSES=1, records.py's saving"
+        + "; no file cache = warm, CONING_CACHE=off: the derived values (the ScF fit's flight) computed, as at "
+        "a profile's first run"
         + (
             "; as run here = PYTHONDONTWRITEBYTECODE=1, coning compiled at every start"
             if "as run here" in modes
@@ -496,14 +545,15 @@ def print_report(res: dict) -> None:
                 f"  {label}: records.py saves {v['std dataclasses'] - v['warm']:.1f} ms of {v['std dataclasses']:.1f}"
             )
         print(
-            f"  {label}: {v['ratio_to_import_typer']:.2f}x `{TYPER}` (median of the per-round ratios "
-            f"{v['median_paired_ratio']:.2f}x; CPU time {v['cpu_ratio_to_import_typer']:.2f}x)"
+            f"  {label}: {v['median_paired_ratio']:.2f}x `{TYPER}` (median of the per-round ratios; of the "
+            f"medians {v['ratio_to_import_typer']:.2f}x; CPU time {v['cpu_ratio_to_import_typer']:.2f}x; without the "
+            f"file cache {v['median_paired_ratio_no_file_cache']:.2f}x)"
         )
     for label, ph in res.get("startup_phases", {}).items():
         print(
             f"  split of {label} (warm, in-process): import typer {ph['import_typer_ms']:.1f}, "
-            f"import coning.cli {ph['import_coning_cli_ms']:.1f}, cli.main (the command's click tree, imports "
-            f"and work) {ph['command_ms']:.1f} ms"
+            f"import coning.cli {ph['import_coning_cli_ms']:.1f}, the command's click tree {ph['click_tree_ms']:.1f}, "
+            f"its work (parsing, its imports, the computation, the output) {ph['work_ms']:.1f} ms"
         )
     rq = res.get("batch_requests")
     if rq:
@@ -627,11 +677,22 @@ def main(argv=None) -> int:
     res["sixdof"] = sixdof_timing()
     start_up(res, args)
     res["targets"] = evaluate(single, res["batch"], res["cli"], res["batch_requests"])
+    sd = res["sixdof"]["median_s"]
     res["targets"].append(
         {
-            "target": "6-DoF: 0.5 s of flight in under 10 s",
-            "measured": f"{res['sixdof']['median_s']:.2f} s",
-            "pass": res["sixdof"]["median_s"] < 10,
+            "target": f"6-DoF: 0.5 s of flight in at most {TARGETS['sixdof_s']:g} s",
+            "measured": f"{sd:.3f} s ({sd / TARGETS['sixdof_s']:.2f}x the target; no peer: a time, not a ratio, "
+            "so it moves with the load)",
+            "pass": sd <= TARGETS["sixdof_s"],
+        }
+    )
+    ref = peers.REFERENCE_1000["drop_in"]
+    drop = acc["coning"]["drop_in"]
+    res["targets"].append(
+        {
+            "target": f"single shot: the 1000 yd drop within {TARGETS['drop_tolerance_in']} in of docs/physics.md §2's",
+            "measured": f"{drop:.3f} in vs {ref:.2f} in ({drop - ref:+.3f} in)",
+            "pass": abs(drop - ref) <= TARGETS["drop_tolerance_in"],
         }
     )
     res["problems"] = problems

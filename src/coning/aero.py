@@ -13,8 +13,10 @@ from __future__ import annotations
 
 import math
 import weakref
+from bisect import bisect_right
 from dataclasses import field
 from functools import cache
+from typing import NamedTuple
 
 from . import drag as _drag
 from .errors import AeroInputError  # noqa: F401 (re-exported)
@@ -235,10 +237,15 @@ def _measured(table: AeroTable | None, column: str, mach: float) -> float | None
 
 def drag_cd0(bullet: Bullet, mach: float) -> float:
     """Zero-yaw drag from the drag model: ``i CD_G(M)`` or the custom table (docs/physics.md §2)."""
+    return drag_cd0_line(bullet)(mach)
+
+
+def drag_cd0_line(bullet: Bullet):
+    """``mach -> drag_cd0(bullet, mach)``, the drag table's interpolator found once."""
     if bullet.drag_table is not None and bullet.drag_model == "CUSTOM":
-        return _drag.cd_at(*bullet.drag_table, mach)
+        return _drag.interpolator(*bullet.drag_table)
     machs, cds = _drag.standard_table(bullet.drag_model)
-    return _drag.cd_at(machs, cds, mach, _drag.form_factor(bullet.mass, bullet.diameter, bullet.bc))
+    return _drag.interpolator(machs, cds, _drag.form_factor(bullet.mass, bullet.diameter, bullet.bc))
 
 
 def inertias(bullet: Bullet) -> tuple[float, float, dict[str, str]]:
@@ -278,13 +285,95 @@ class AeroModel:
     muzzle_mach: float = 0.0
 
     def at(self, mach: float) -> Coefficients:
-        bullet, g = self.bullet, self.bullet.geometry
-        lines, src = _sources(self)  # which columns are measured, and so every source, do not depend on Mach
-        line = lines.get("cd0")
-        cd0 = line(mach) if line is not None else drag_cd0(bullet, mach)
-        line = lines.get("cl_alpha")
-        if line is not None:
-            cla = line(mach)
+        values = _values_fn(self)(mach)
+        return Coefficients(mach=mach, **values._asdict(), sources=_sources(self)[1])
+
+    def values(self):
+        """``mach -> AeroValues``: the coefficients of ``at`` without their sources, made once per model
+        (the 6-DoF and the modified point mass ask for them at every integration stage)."""
+        return _values_fn(self)
+
+
+class AeroValues(NamedTuple):
+    """The numbers of ``Coefficients`` at one Mach (``AeroModel.values``): a tuple, cheap to make."""
+
+    cd0: float
+    cl_alpha: float
+    cm_alpha: float
+    cd_alpha2: float | None
+    cmq_cmad: float | None
+    clp: float | None
+    cmpa: float | None
+    cnpa: float
+    ix: float
+    iy: float
+
+
+_VALUES: dict[int, object] = {}  # id(model) -> its values function, while the model lives
+
+
+def merged_lines(lines: list):
+    """``mach -> [line(mach) for line in lines]`` for broken lines of ``drag._segments`` (``.knots``), with one
+    search for all: the union of their Mach points cuts the axis into intervals on each of which every line is
+    one of its own segments (or held at an end value), found once here. Each value is the line's own
+    ``c[k] + slope[k] (M - m[k])`` (or end value), so the same number to the last bit. None if a line has no
+    knots."""
+    if not lines or any(getattr(line, "knots", None) is None for line in lines):
+        return None
+    cuts = sorted({x for line in lines for x in line.knots[0]})
+    table = []
+    for j in range(-1, len(cuts)):
+        left = cuts[j] if j >= 0 else -math.inf
+        right = cuts[j + 1] if j + 1 < len(cuts) else math.inf
+        specs = []
+        for line in lines:
+            m, c, slope = line.knots
+            if right <= m[0]:  # below the line's first point: held (``mach <= lo``)
+                specs.append((c[0], None, 0.0))
+            elif left >= m[-1]:  # at or beyond its last: held
+                specs.append((c[-1], None, 0.0))
+            else:  # m[0] <= left < right <= m[-1]: one segment
+                k = min(bisect_right(m, left) - 1, len(m) - 2)
+                specs.append((c[k], slope[k], m[k]))
+        table.append(tuple(specs))
+
+    def at(mach: float) -> list[float]:
+        out = []
+        for c, s, m0 in table[bisect_right(cuts, mach)]:
+            out.append(c if s is None else c + s * (mach - m0))
+        return out
+
+    return at
+
+
+def _values_fn(model: AeroModel):
+    """The function behind ``AeroModel.at`` and ``AeroModel.values``: each coefficient from its one source
+    (a measured column's broken line, else the estimate), the lookups done once."""
+    known = _VALUES.get(id(model))
+    if known is not None:
+        return known
+    bullet, g = model.bullet, model.bullet.geometry
+    lines, _ = _sources(model)
+    ix, iy = model.ix, model.iy
+    line_cd0, line_cla, line_cma = lines.get("cd0"), lines.get("cl_alpha"), lines.get("cm_alpha")
+    line_cda2, line_cmq, line_clp = lines.get("cd_alpha2"), lines.get("cmq_cmad"), lines.get("clp")
+    line_cmpa, line_cnpa = lines.get("cmpa"), lines.get("cnpa")
+    measured = [c for c in _COLUMNS if lines.get(c) is not None]
+    merged = merged_lines([lines[c] for c in measured])
+    if merged is not None:  # the measured columns in one search (``merged_lines``); the same numbers
+        fast = _merged_values(merged, measured, model, bullet)
+        if fast is not None:
+            _VALUES[id(model)] = fast
+            weakref.finalize(model, _VALUES.pop, id(model), None)
+            return fast
+    cd0_line = line_cd0 if line_cd0 is not None else drag_cd0_line(bullet)
+    cm_miller, muzzle_mach = model.cm_alpha_miller, model.muzzle_mach
+    length_cal = bullet.length_cal
+    typical_clp = _tabulated(*TYPICAL_CLP)
+
+    def values(mach: float) -> AeroValues:
+        if line_cla is not None:
+            cla = line_cla(mach)
         elif g is not None:
             cla = lift_slope_estimate(g, mach)
         else:
@@ -292,36 +381,65 @@ class AeroModel:
                 "the lift slope CLα is unknown: give [bullet.aero] mach and cl_alpha, or [bullet.geometry] "
                 "(ogive_length, meplat_diameter, base_diameter, boattail_length, rtr)"
             )
-        line = lines.get("cm_alpha")
-        cma = line(mach) if line is not None else self.cm_alpha_miller * _typical_cm_alpha_shape(mach, self.muzzle_mach)
-        line = lines.get("cd_alpha2")
+        cma = line_cma(mach) if line_cma is not None else cm_miller * _typical_cm_alpha_shape(mach, muzzle_mach)
         cda2 = (
-            line(mach)
-            if line is not None
-            else yaw_drag_estimate(g, bullet.length_cal, mach, cla)
+            line_cda2(mach)
+            if line_cda2 is not None
+            else yaw_drag_estimate(g, length_cal, mach, cla)
             if g is not None
             else None
         )
-        extra = {}
-        for col in ("cmq_cmad", "clp", "cmpa"):
-            line = lines.get(col)
-            extra[col] = line(mach) if line is not None else None
-        if extra["clp"] is None:
-            extra["clp"] = _column_at(TYPICAL_CLP[0], TYPICAL_CLP[1], mach)
-        line = lines.get("cnpa")
-        cnpa = line(mach) if line is not None else 0.0
-        return Coefficients(
-            mach=mach,
-            cd0=cd0,
-            cl_alpha=cla,
-            cm_alpha=cma,
-            cd_alpha2=cda2,
-            cnpa=cnpa,
-            ix=self.ix,
-            iy=self.iy,
-            sources=src,  # shared by every Mach of this model: read it, copy it to change it
-            **extra,
+        return AeroValues(
+            cd0_line(mach),
+            cla,
+            cma,
+            cda2,
+            line_cmq(mach) if line_cmq is not None else None,
+            line_clp(mach) if line_clp is not None else typical_clp(mach),
+            line_cmpa(mach) if line_cmpa is not None else None,
+            line_cnpa(mach) if line_cnpa is not None else 0.0,
+            ix,
+            iy,
         )
+
+    _VALUES[id(model)] = values
+    weakref.finalize(model, _VALUES.pop, id(model), None)
+    return values
+
+
+_COLUMNS = ("cd0", "cl_alpha", "cm_alpha", "cd_alpha2", "cmq_cmad", "clp", "cmpa", "cnpa")
+
+
+def _merged_values(merged, measured: list[str], model: AeroModel, bullet: Bullet):
+    """``_values_fn``'s function when every coefficient it needs comes from a measured column or needs no
+    Mach lookup of its own: the measured ones in one search. None (the general function) when CLα, CMα or
+    CDα² would be estimated."""
+    if not {"cl_alpha", "cm_alpha", "cd_alpha2"} <= set(measured):
+        return None
+    at = {c: k for k, c in enumerate(measured)}
+    i_cla, i_cma, i_cda2 = at["cl_alpha"], at["cm_alpha"], at["cd_alpha2"]
+    i_cd0, i_cmq, i_clp = at.get("cd0", -1), at.get("cmq_cmad", -1), at.get("clp", -1)
+    i_cmpa, i_cnpa = at.get("cmpa", -1), at.get("cnpa", -1)
+    cd0_line = drag_cd0_line(bullet) if i_cd0 < 0 else None
+    typical_clp = _tabulated(*TYPICAL_CLP)
+    ix, iy = model.ix, model.iy
+
+    def values(mach: float) -> AeroValues:
+        v = merged(mach)
+        return AeroValues(
+            v[i_cd0] if i_cd0 >= 0 else cd0_line(mach),
+            v[i_cla],
+            v[i_cma],
+            v[i_cda2],
+            v[i_cmq] if i_cmq >= 0 else None,
+            v[i_clp] if i_clp >= 0 else typical_clp(mach),
+            v[i_cmpa] if i_cmpa >= 0 else None,
+            v[i_cnpa] if i_cnpa >= 0 else 0.0,
+            ix,
+            iy,
+        )
+
+    return values
 
 
 _SOURCES: dict[int, tuple[dict, dict]] = {}  # id(model) -> (measured lines, sources), while the model lives

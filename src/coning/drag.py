@@ -107,6 +107,7 @@ def _segments(m: list[float], c: list[float]):
             k = last
         return c[k] + slope[k] * (mach - m[k])
 
+    cd.knots = (m, c, slope)  # for a caller that looks up several lines at once (aero.merged_lines)
     return cd
 
 
@@ -131,6 +132,7 @@ def _interpolator(machs: tuple[float, ...], cds: tuple[float, ...], scale: float
             k = top
         return intercept[k] + slope[k] * mach
 
+    cd.uniform = (inv_q, shift, intercept, slope, top)  # for a caller that writes the lookup out (trajectory)
     return cd
 
 

@@ -11,11 +11,11 @@ import errno
 import math
 import os
 import re
-import tomllib
 from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
+from . import memo as _memo
 from . import powder as _powder
 from . import units as U
 from .atmosphere import Air, asm_to_icao_bc, from_density_altitude, icao, speed_of_sound, station_pressure
@@ -1766,6 +1766,8 @@ def read_small_text(path: Path, what: str) -> str:
 
 def decode(source: str, text: str) -> dict:
     """A profile's TOML text -> its tables; invalid, too large or too deeply nested TOML is one problem."""
+    import tomllib  # here: a profile decoded before (``memo.stored``) needs no TOML parser
+
     if len(text) > MAX_FILE_BYTES:
         raise ProfileError([too_large(source, len(text.encode("utf-8", "replace")), "a profile")])
     try:
@@ -1802,21 +1804,29 @@ def load(
 
     ``truing=False`` ignores the profile's [truing] section (it is then not even validated)."""
     source, text = read_text(ref)
-    data = decode(source, text)
-    if not truing:
-        data.pop("truing", None)
-    origins = {}
-    given = overrides or {}
-    for dotted, (flag, value) in given.items():
-        set_key(data, dotted, value)
-        origins[dotted] = flag
-    at = data.get("atmosphere")
-    if isinstance(at, dict):  # a density altitude and a pressure exclude each other: the command line's wins
-        if "atmosphere.density_altitude" in given and "atmosphere.pressure" not in given:
-            at.pop("pressure", None)
-        elif "atmosphere.pressure" in given and "atmosphere.density_altitude" not in given:
-            at.pop("density_altitude", None)
-    return parse_profile(data, source, origins)
+
+    def parsed() -> Profile:
+        data = _memo.stored("toml", text, lambda: decode(source, text))
+        if not truing:
+            data.pop("truing", None)
+        origins = {}
+        given = overrides or {}
+        for dotted, (flag, value) in given.items():
+            set_key(data, dotted, value)
+            origins[dotted] = flag
+        at = data.get("atmosphere")
+        if isinstance(at, dict):  # a density altitude and a pressure exclude each other: the command line's wins
+            if "atmosphere.density_altitude" in given and "atmosphere.pressure" not in given:
+                at.pop("pressure", None)
+            elif "atmosphere.pressure" in given and "atmosphere.density_altitude" not in given:
+                at.pop("density_altitude", None)
+        return parse_profile(data, source, origins)
+
+    # The file is read every time; what is parsed from the same text and overrides is parsed once (``memo``),
+    # unless the profile may name a drag table file (read while parsing, it may change between requests).
+    if "drag_table" in text or "drag_table" in repr(overrides):
+        return parsed()
+    return _memo.remember("profile", f"{source}\0{text}\0{truing}\0{overrides!r}", parsed)
 
 
 def set_key(data: dict, dotted: str, value: Any) -> None:
