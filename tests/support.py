@@ -1,13 +1,13 @@
 """What several test modules share: the reference trajectory of docs/physics.md §2 and its shot, the batch
-solver's comparison with the single-shot solver, and a hand-built a7p file. A support module, not a test
-module (no test imports another test module: tests/test_architecture.py)."""
+solver's comparison with the single-shot solver, a bundled profile edited as its TOML, and a hand-built a7p
+file. A support module, not a test module (no test imports another test module: tests/test_architecture.py)."""
 
 import hashlib
 import math
 
 from coning import atmosphere as A
 from coning import batch as B
-from coning import drag
+from coning import drag, profile
 from coning import trajectory as T
 from coning.units import FOOT, GRAIN, INCH, YARD
 
@@ -114,3 +114,31 @@ def wrap(body: bytes) -> bytes:
 
 
 HAND_FILE = wrap(b"".join(HAND_FIELDS))
+
+
+# --- a bundled profile with its TOML edited (test_conditions, test_exactness, test_field_inputs) -----------
+
+BASE = "m118lr-175"
+
+
+def load(edit=None, ref=BASE, source=None, **overrides):
+    """A bundled profile with its decoded TOML edited by ``edit(data)`` (and ``overrides`` as flags)."""
+    src, text = profile.read_text(ref)
+    data = profile.decode(src, text)
+    if edit:
+        edit(data)
+    origins = {}
+    for dotted, (flag, value) in overrides.items():
+        profile.set_key(data, dotted, value)
+        origins[dotted] = flag
+    return profile.parse_profile(data, source or src, origins)
+
+
+def setter(**keys):
+    """edit(data) that sets dotted keys."""
+
+    def edit(data):
+        for dotted, value in keys.items():
+            profile.set_key(data, dotted.replace("__", "."), value)
+
+    return edit

@@ -16,7 +16,7 @@ from coning import units as U
 from coning.constants import EARTH_ROTATION
 from coning.output.notes import texts as note_texts
 from coning.units import FOOT, INCH, MOA, YARD, parse, parse_wind_zone
-from support import compare, reference_shot
+from support import BASE, compare, load, reference_shot, setter
 
 R1000 = [1000 * YARD]
 RANGES = [r * YARD for r in (100, 300, 500, 700, 1000)]
@@ -157,31 +157,6 @@ def test_batch_earth_rotation_matches_single():
 
 
 # --- profiles: the conditions through the schema ---------------------------------------------------
-
-BASE = "m118lr-175"
-
-
-def load(edit=None, ref=BASE, source=None, **overrides):
-    """A bundled profile with its decoded TOML edited by ``edit(data)`` (and ``overrides`` as flags)."""
-    src, text = profile.read_text(ref)
-    data = profile.decode(src, text)
-    if edit:
-        edit(data)
-    origins = {}
-    for dotted, (flag, value) in overrides.items():
-        profile.set_key(data, dotted, value)
-        origins[dotted] = flag
-    return profile.parse_profile(data, source or src, origins)
-
-
-def setter(**keys):
-    """edit(data) that sets dotted keys."""
-
-    def edit(data):
-        for dotted, value in keys.items():
-            profile.set_key(data, dotted.replace("__", "."), value)
-
-    return edit
 
 
 def rows(p, **kw):

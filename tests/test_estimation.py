@@ -12,7 +12,7 @@ import pytest
 from coning import construction as C
 from coning import estimation as E
 from coning import profile as P
-from test_a7p import HAND_FIELDS, wrap
+from support import HAND_FIELDS, wrap
 
 ROOT = Path(__file__).resolve().parents[1]
 BUNDLED = sorted((ROOT / "profiles").glob("*.toml"))

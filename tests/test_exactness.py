@@ -16,8 +16,7 @@ from coning import solution as S
 from coning import trajectory as T
 from coning.constants import DENSITY_EXPONENT, G0, LAPSE
 from coning.units import FOOT, INCH, YARD
-from test_conditions import load, setter
-from test_trajectory import reference_shot
+from support import load, reference_shot, setter
 
 R1000 = 1000 * YARD
 

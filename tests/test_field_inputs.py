@@ -12,7 +12,7 @@ from coning import cli, table
 from coning import wind_truing as W
 from coning.constants import LAPSE, PRESSURE_EXPONENT, R_AIR
 from coning.units import FOOT, INCH, MIL, YARD, parse
-from test_conditions import load, setter
+from support import load, setter
 
 T0 = 288.15
 
