@@ -53,11 +53,16 @@ class ProfileError(InputError):
 
     def __init__(self, problems: list[str]):
         self.problems = problems
+        super().__init__(self.line())
+
+    def line(self, word=str) -> str:
+        """The one line: ``word`` writes each problem (the CLI adds its hints: ``notes.Said``)."""
+        problems = self.problems
         # every missing key in the one line, so that they are asked for at once (issue 20)
-        missing = [p for p in problems if "missing required key" in p]
-        head = "; ".join(missing) if len(missing) > 1 else problems[0]
+        missing = [word(p) for p in problems if "missing required key" in p]
+        head = "; ".join(missing) if len(missing) > 1 else word(problems[0])
         rest = len(problems) - (len(missing) if len(missing) > 1 else 1)
-        super().__init__(head if not rest else f"{head} (and {rest} more; see `coning profile validate`)")
+        return head if not rest else f"{head} (and {rest} more; see `coning profile validate`)"
 
 
 class UnitError(InputError):

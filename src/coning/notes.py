@@ -106,3 +106,21 @@ def note(code: str, keys: tuple[str, ...] = (), **values: Value) -> Note:
     if unknown:
         raise ValueError(f"note {code!r} carries no {sorted(unknown)}")
     return Note(code, tuple(keys), tuple(values.items()))
+
+
+class Said(str):
+    """A sentence the library words itself (a warning, a profile problem), and what a caller may add in its
+    own words: ``hint``, a key of the caller's hints (the CLI's are worded with its flags: ``cli/flags.HINTS``),
+    with ``values`` to fill it. As a string it is the sentence alone: the library never names a flag."""
+
+    hint: str | None
+    values: dict
+
+    def __new__(cls, text: str, hint: str | None = None, **values):
+        said = super().__new__(cls, text)
+        said.hint, said.values = hint, values
+        return said
+
+    def again(self, text: str) -> Said:
+        """Another sentence (this one with a prefix, say) with the same hint."""
+        return Said(text, self.hint, **self.values)

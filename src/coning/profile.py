@@ -46,7 +46,7 @@ from .model import (  # noqa: F401 (re-exported)
     WindZone,
     Zero,
 )
-from .notes import SOURCES, Note, note
+from .notes import SOURCES, Note, Said, note
 
 SCHEMA_VERSION = 1
 DEFAULT_PROFILE = "paper-308-168"
@@ -199,7 +199,8 @@ class _Reader:
         return self.origins.get(base, f"{self.source}: {key}")
 
     def problem(self, key: str, message: str) -> None:
-        self.problems.append(f"{self.where(key)}: {message}")
+        text = f"{self.where(key)}: {message}"
+        self.problems.append(message.again(text) if isinstance(message, Said) else text)
 
     def check_keys(self, table: dict, schema: dict, prefix: str) -> None:
         for k, v in table.items():
@@ -531,7 +532,7 @@ def _compass_wind(r: _Reader, w, wind: Wind, site: Site) -> tuple[Wind, float | 
     if site.azimuth is None:
         r.problem(
             "wind.reference",
-            "a compass wind needs the azimuth of fire to be resolved: set [site] azimuth (or --azimuth)",
+            Said("a compass wind needs the azimuth of fire to be resolved: set [site] azimuth", "azimuth"),
         )
         return wind, None
     if isinstance(w.get("from"), str) and "oclock" in w["from"].replace(" ", "").replace("'", "").lower():
@@ -811,8 +812,8 @@ def _wind(r: _Reader, w, bare: tuple[str, str], defaults: list[str]) -> Wind:
         except U.UnitError as exc:
             r.problem("wind.from", str(exc))
     elif speed:
-        hint = " (or --wind-from 9oclock)" if "wind.speed" in r.origins else ""
-        r.problem("wind.from", f'missing: a wind speed needs a direction, e.g. from = "9 oclock"{hint}')
+        hint = "wind_from" if "wind.speed" in r.origins else None  # given as a flag: the CLI names its own
+        r.problem("wind.from", Said('missing: a wind speed needs a direction, e.g. from = "9 oclock"', hint))
     zones, sds = _wind_zones(r, w.get("zones"), bare) if "zones" in w else ((), ())
     wind = Wind(
         speed=speed or 0.0,

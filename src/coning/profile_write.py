@@ -14,6 +14,7 @@ from typing import Optional
 from . import inputs
 from . import units as U
 from .errors import InputError, ProfileError, UsageProblem
+from .notes import Said
 
 # --- profile new ------------------------------------------------------------------------------
 
@@ -234,10 +235,12 @@ def new_profile(
         if dropped:
             what = ", ".join(f"[{k}]" if k in _MEASURED else k for k in dropped)
             warnings.append(
-                f"dropped {what}: they describe {old_name!r}, not the bullet you gave "
-                f"({', '.join(sorted(changed & set(_SIZE_KEYS)))}); until you give your bullet's measured "
-                "values they are estimated from its weight, length and construction (docs/estimation.md), "
-                "or --keep-aero keeps them"
+                Said(
+                    f"dropped {what}: they describe {old_name!r}, not the bullet you gave "
+                    f"({', '.join(sorted(changed & set(_SIZE_KEYS)))}); until you give your bullet's measured "
+                    "values they are estimated from its weight, length and construction (docs/estimation.md)",
+                    hint="keep_aero",
+                )
             )
     if (
         from_ is not None
@@ -248,8 +251,11 @@ def new_profile(
         old = data.pop("truing")
         what = [k for k in ("muzzle_velocity", "drag_scale", "sight_scale") if k in old]
         warnings.append(
-            f"dropped [truing] ({', '.join(what) or 'empty'}): {base_name} was trued for its own rifle and "
-            "load, and a trued muzzle velocity would override the one you give; --keep-truing keeps it"
+            Said(
+                f"dropped [truing] ({', '.join(what) or 'empty'}): {base_name} was trued for its own rifle and "
+                "load, and a trued muzzle velocity would override the one you give",
+                hint="keep_truing",
+            )
         )
     data["name"] = name
     if "description" not in changed:
@@ -268,17 +274,16 @@ def new_profile(
         banded = bool(given.get("bc_bands"))  # Sierra's velocity bands stand for the single BC
         missing = [k for k in NEEDED if not has(data, k) and not (k == "bullet.bc" and (custom or banded))]
         if missing:
-            problems = [f"profile new {name}: a new profile needs {k}: --set '{k}={NEEDED[k]}'" for k in missing]
+            problems = [
+                Said(f"profile new {name}: a new profile needs {k}", "set_key", key=k, example=NEEDED[k])
+                for k in missing
+            ]
             try:
                 _parse_all(data, source, origins)
             except ProfileError as exc:  # and what is wrong with what was given
                 problems += [p for p in exc.problems if "missing required key" not in p and "missing table" not in p]
             raise ProfileError(
-                problems
-                + [
-                    f"profile new {name}: or start from a profile with the same bullet: "
-                    "--from NAME (coning profile list)"
-                ]
+                problems + [Said(f"profile new {name}: or start from a profile with the same bullet", "from")]
             )
     prof = _parse_all(data, source, origins)
     _complete(data, prof)
@@ -301,23 +306,28 @@ def new_profile(
         kept = [s for s in _MEASURED if has(data, s) and not any(c.startswith(s) for c in changed)]
         if kept:
             warnings.append(
-                f"you changed the bullet, but {', '.join(f'[{k}]' for k in kept)} still describe "
-                f"{prof.bullet.name!r} from {base_name}; give your bullet's values with --set, or "
-                + " ".join(f"--unset {k}" for k in kept)
+                Said(
+                    f"you changed the bullet, but {', '.join(f'[{k}]' for k in kept)} still describe "
+                    f"{prof.bullet.name!r} from {base_name}",
+                    "set_or_unset",
+                    keys=kept,
+                )
             )
         if "bullet.name" not in changed and has(data, "bullet.name"):
-            warnings.append(f"bullet.name is still {prof.bullet.name!r}; --set 'bullet.name=...' to match")
+            warnings.append(Said(f"bullet.name is still {prof.bullet.name!r}", "set_name"))
     taken = [k for k in ("twist_direction", "sight_height", "zero_range") if f"rifle.{k}" in prof.defaults]
     if taken:
         from . import profile as P
 
         warnings.append(
-            "not given, the conventional values are used: "
-            + ", ".join(f"rifle.{k} = {P.RIFLE_DEFAULTS[k][0]!r}" for k in taken)
-            + " (--set them to replace)"
+            Said(
+                "not given, the conventional values are used: "
+                + ", ".join(f"rifle.{k} = {P.RIFLE_DEFAULTS[k][0]!r}" for k in taken),
+                "set_them",
+            )
         )
     if not prof.rifle.click:
-        warnings.append("rifle.click is not set, so cards show no clicks: --set 'rifle.click=0.25 MOA' (or '0.1 mil')")
+        warnings.append(Said("rifle.click is not set, so cards show no clicks", "set_click"))
     return _Written(out_text, written, warnings)
 
 

@@ -21,7 +21,7 @@ from .. import units as U
 from ..errors import InputError, ProfileError, UsageProblem
 from ..profile import MAX_RANGE
 from ..records import dataclass
-from .flags import COLUMN_HINTS
+from .flags import COLUMN_HINTS, said
 
 PROGRESS_DELAY_ENV = "CONING_PROGRESS_DELAY"  # seconds a command runs before it shows progress (default 1)
 
@@ -421,7 +421,7 @@ def parse_ranges(text: Optional[str], system: str, default) -> tuple[float, ...]
             return range_list(start, stop, step)
         return tuple(sorted({one(p) for p in list_items(text, "--range", "100,300,600")}))
     except ProfileError as exc:
-        raise UsageProblem(f"--range: {exc.problems[0]}") from None
+        raise UsageProblem(f"--range: {said(exc.problems[0])}") from None
 
 
 def emit(tabs, fmt, doc, columns: Optional[str] = None):

@@ -36,6 +36,30 @@ HINTS = {
 }
 
 
+# what a library sentence's ``Said.hint`` adds (the values fill it), in the words of the command line
+SAID = {
+    "azimuth": " (or --azimuth)",
+    "wind_from": " (or --wind-from 9oclock)",
+    "keep_aero": ", or --keep-aero keeps them",
+    "keep_truing": "; --keep-truing keeps it",
+    "set_key": ": --set '{key}={example}'",
+    "from": ": --from NAME (coning profile list)",
+    "set_or_unset": lambda keys: "; give your bullet's values with --set, or " + " ".join(f"--unset {k}" for k in keys),
+    "set_name": "; --set 'bullet.name=...' to match",
+    "set_them": " (--set them to replace)",
+    "set_click": ": --set 'rifle.click=0.25 MOA' (or '0.1 mil')",
+}
+
+
+def said(text: str) -> str:
+    """A library sentence with the command line's hint added (``notes.Said``; other text as it is)."""
+    hint = getattr(text, "hint", None)
+    if hint is None:
+        return str(text)
+    more = SAID[hint]
+    return str(text) + (more(**text.values) if callable(more) else more.format(**text.values))
+
+
 def flag(key: str) -> str:
     """The flag of a library argument (the key itself when it has none: a profile key)."""
     return ARGUMENTS.get(key, key)
@@ -45,7 +69,10 @@ def message(exc) -> str:
     """A library error's one line, with the flag in place of the library's name for the input and the
     command line's hint, if any."""
     key, detail, values = getattr(exc, "key", None), getattr(exc, "detail", None), getattr(exc, "values", {})
-    text = str(exc) if key is None or detail is None else f"{flag(key)}{exc.sep}{detail}"
+    if isinstance(getattr(exc, "problems", None), list):  # a ProfileError: its problems may carry hints
+        text = exc.line(said)
+    else:
+        text = str(exc) if key is None or detail is None else f"{flag(key)}{exc.sep}{detail}"
     if values.get("exists"):
         text += HINTS["force"]
     if values.get("hint") in HINTS:

@@ -24,7 +24,7 @@ from .common import (
     quiet,
     with_shot_options,
 )
-from .flags import flag
+from .flags import flag, said
 
 
 def register(app, profile_app) -> None:
@@ -77,7 +77,7 @@ def register(app, profile_app) -> None:
             except ProfileError as exc:
                 bad += 1
                 for line in exc.problems:
-                    typer.echo(line, err=True)
+                    typer.echo(said(line), err=True)
         if bad:
             raise typer.Exit(2)
 
@@ -172,14 +172,14 @@ def register(app, profile_app) -> None:
             )
         except ProfileError as exc:  # profile new lists every problem, as profile validate does
             for line in exc.problems:
-                sys.stderr.write(f"coning: error: {line}\n")
+                sys.stderr.write(f"coning: error: {said(line)}\n")
             raise typer.Exit(2) from None
         if not out:
             files.make_folder(dest.parent, "profile")
         files.write_text(dest, result.text, force=force, what=what)
         note(f"wrote {dest}")
         for w in [*bullet_notes, *result.warnings]:
-            note(f"note: {w}")
+            note(f"note: {said(w)}")
         if not out and name in P.bundled_names():
             note(f"note: {name!r} now means your profile; the bundled one of that name is hidden")
         note(f"next: coning profile show {name if not out else dest}; coning card {name if not out else dest}")
