@@ -70,7 +70,7 @@ def true_wind(profile: Profile, range_: float, impact: float, **build) -> WindTr
         try:
             return _table.build(with_extra_crosswind(profile, extra), ranges=[range_], **build).rows[0].windage
         except RangeNotReached as exc:
-            raise InputError(f"--at: the bullet does not reach {range_:.1f} m ({exc})") from None
+            raise InputError.about("at", f"the bullet does not reach {range_:.1f} m ({exc})") from None
 
     base = windage(0.0)
     target = base + range_ * math.tan(impact)

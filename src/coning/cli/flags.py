@@ -17,6 +17,7 @@ ARGUMENTS = {
     "set": "--set",
     "unset": "--unset",
     "name": "NAME",
+    "at": "--at",  # wind_truing.true_wind's range
 }
 # how a reader chooses the columns of a table (output/render.COLUMN_HINTS, in the command line's words)
 COLUMN_HINTS = (
@@ -27,6 +28,8 @@ COLUMN_HINTS = (
 # what a library error's ``values["hint"]`` (or ``values["exists"]``) adds, in the words of the command line
 HINTS = {
     "force": "; add --force to replace it",
+    "force_short": "; add --force",
+    "covariance": " (`coning true fit` or `coning true drag` with --write records one)",
     "out": "; to write somewhere else give --out FILE",
     "set_form": ", e.g. --set 'rifle.zero_range=100 yd'",
     "set_length": (
@@ -35,6 +38,9 @@ HINTS = {
     ),
 }
 
+
+# the aside of the comment over a [truing] section coning writes (truing.section_text's ``aside``)
+TRUING_ASIDE = "--no-truing ignores it; `coning true clear` removes it"
 
 # what a library sentence's ``Said.hint`` adds (the values fill it), in the words of the command line
 SAID = {

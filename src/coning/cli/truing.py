@@ -184,8 +184,9 @@ def _reach(exc, given, range_: float, prof, flag: str, text: str):
 
 def _write(profile_ref, prof, t, out, force: bool, tool: str) -> None:
     from .. import truing as T
+    from .flags import TRUING_ASIDE
 
-    dest = T.write(profile_ref, t, out, force=force, tool=tool)
+    dest = T.write(profile_ref, t, out, force=force, tool=tool, aside=TRUING_ASIDE)
     if dest.copied_from is not None:
         note(f"copied the bundled profile {dest.copied_from!r} to {dest.path}: that name now means your copy")
     if not quiet():

@@ -53,7 +53,7 @@ def today() -> str:
     return _dt.date.today().isoformat()
 
 
-def section_text(t: Truing, system: U.System, *, tool: str) -> str:
+def section_text(t: Truing, system: U.System, *, tool: str, aside: str = "`coning true clear` removes it") -> str:
     """The [truing] section as TOML, quantities with units of the profile's system, parseable by profile.py."""
     import tomli_w
 
@@ -119,10 +119,7 @@ def section_text(t: Truing, system: U.System, *, tool: str) -> str:
         obs.append(item)
     if obs:
         doc["observations"] = obs
-    header = (
-        f"\n# [truing] written by `{tool}` on {t.date or today()}: every command applies it "
-        "(--no-truing ignores it; `coning true clear` removes it).\n"
-    )
+    header = f"\n# [truing] written by `{tool}` on {t.date or today()}: every command applies it ({aside}).\n"
     return header + tomli_w.dumps({"truing": doc})
 
 
@@ -176,7 +173,15 @@ def has_section(text: str) -> bool:
         return False
 
 
-def write(ref: str | None, t: Truing, system: U.System, *, force: bool, tool: str) -> Destination:
+def write(
+    ref: str | None,
+    t: Truing,
+    system: U.System,
+    *,
+    force: bool,
+    tool: str,
+    aside: str = "`coning true clear` removes it",
+) -> Destination:
     """Store ``t`` as the profile's [truing], atomically; an existing [truing] is replaced only with ``force``.
 
     The rest of the file is kept as written (comments included); the result must load back to the same
@@ -189,16 +194,18 @@ def write(ref: str | None, t: Truing, system: U.System, *, force: bool, tool: st
 
     dest = destination(ref)
     if has_section(dest.text) and not force:
-        raise OutputError(f"{dest.path}: already has a [truing] section; add --force to replace it")
+        raise OutputError(f"{dest.path}: already has a [truing] section", values={"exists": True})
     if dest.copied_from is not None and dest.path.exists():
-        raise OutputError(f"{dest.path}: exists (a user profile named {dest.copied_from!r}); add --force")
+        raise OutputError(
+            f"{dest.path}: exists (a user profile named {dest.copied_from!r})", values={"hint": "force_short"}
+        )
     kept = strip_section(dest.text)
     if has_section(kept):
         raise OutputError(
             f"{dest.path}: its [truing] is written in a form coning cannot replace (an inline "
             "table?); remove it by hand"
         )
-    new_text = kept.rstrip("\n") + "\n" + section_text(t, system, tool=tool)
+    new_text = kept.rstrip("\n") + "\n" + section_text(t, system, tool=tool, aside=aside)
     source = str(dest.path)
     old = P.parse_profile(tomllib.loads(dest.text), source)
     new = P.parse_profile(tomllib.loads(new_text), source)

@@ -56,9 +56,8 @@ def check(profile: Profile) -> None:
     """Refuse a profile whose [truing] has no covariance to propagate (the key named)."""
     t = profile.truing
     if t is None or not t.covariance_parameters:
-        raise InputError(
-            "truing.covariance: the profile's [truing] has no covariance to carry to the come-ups "
-            "(`coning true fit` or `coning true drag` with --write records one)"
+        raise InputError.about(
+            "truing.covariance", "the profile's [truing] has no covariance to carry to the come-ups", hint="covariance"
         )
     knots = [m for m, _ in t.drag_scale]
     for name in t.covariance_parameters:
