@@ -115,18 +115,10 @@ def test_physics_modules_are_free_of_io_and_cli_imports():
 # --- only cli/ names flags; no unit system in the library; metric means metric (issue 22) -------------
 
 FLAG = re.compile(r"--[a-z]")
-# The string literals naming a flag still outside cli/, per module: this may only shrink. The output views
-# word their hints with flags (an item of issue 22 still open), truing.py is being reworked on its own
-# branch, profile_write's --set warnings and profile.py's --wind-from hint are the rest.
+# The string literals naming a flag still outside cli/, per module: this may only shrink.
 FLAGS_NOT_YET_OUT = {
     "output/card.py": 2,
     "output/hunting_view.py": 1,
-    "output/montecarlo_view.py": 4,
-    "output/truing_view.py": 1,
-    "output/views.py": 1,
-    "profile.py": 1,
-    "profile_write.py": 7,
-    "truing.py": 4,
 }
 
 

@@ -374,9 +374,10 @@ def load(ref: Optional[str], overrides: dict, units: Optional[str]):
 
 
 def output_units(system: str):
-    from ..output.views import Out
+    from ..output.hints import Out
+    from .flags import VIEW_HINTS
 
-    return Out(system)
+    return Out(system, VIEW_HINTS)
 
 
 def list_items(text: str, flag: str, example: str) -> list[str]:

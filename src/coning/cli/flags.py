@@ -39,6 +39,30 @@ HINTS = {
 }
 
 
+# what an output view's ``hints.hint(out, code)`` says, in the words of the command line (output/hints.PLAIN:
+# the codes and the words without flags); the CLI gives them to every view with the unit system (``out``)
+VIEW_HINTS = {
+    "verbose": "-v/--verbose",
+    "chrono_fit": "`coning true fit PROFILE --chrono-file {source}`",
+    "compare_wind": "`coning table` with --wind {speed} --wind-from 9oclock",
+    "jump_wind": "give a crosswind to compute the jump, e.g. --wind 10 --wind-from 9oclock",
+    "jump_method": "[corrections] jump_method, --jump-method",
+    "mc_wind_from": "--wind-from, or [wind] from, sets it",
+    "mc_no_sources": (
+        "no error source given (--mv-sd, --bc-sd, --wind-sd, --wind-dir-sd, --range-sd, --aim-sd): every "
+        "shot flies the same, so the hit probability says only whether the hold hits"
+    ),
+    "mc_seed": "--seed {seed} repeats this run",
+    "mc_zones_correlated": " (--wind-zones-correlated)",
+    "mc_zones_each": " (--wind-zones-correlated: one for all)",
+    "magnification": " (--magnification to hold at another)",
+    "no_truing": "; --no-truing ignores it",
+    "smoothness": " (--smoothness)",
+    "truing_uncertainty": "`coning table --truing-uncertainty` carries them to every range",
+    "bc_sd": " (--bc-sd)",
+    "wind_fly": "fly it with --wind {speed:.1f} --wind-from {bearing:.0f}deg ({clock})",
+}
+
 # the aside of the comment over a [truing] section coning writes (truing.section_text's ``aside``)
 TRUING_ASIDE = "--no-truing ignores it; `coning true clear` removes it"
 

@@ -326,5 +326,5 @@ def register(app, profile_app) -> None:
             bar.close()
         tab, doc = montecarlo_view.view(result, prof, out, raw_target=target)
         if not problem.active():
-            note(f"coning: warning: {montecarlo_view.NO_SOURCES}")
+            note(f"coning: warning: {montecarlo_view.no_sources(out)}")
         emit([tab], fmt, doc, columns)

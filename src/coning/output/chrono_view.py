@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from . import hints as H
 from .render import Column, Tabular, clean
 
 
@@ -83,7 +84,7 @@ def stats(series, source: str, out, written: str | None = None) -> tuple[Tabular
         span = st[-1].distance - st[0].distance
         foot.append(
             f"the velocities at {len(st)} distances over {out('range', span):.0f} {ru} are drag observations: "
-            f"`coning true fit PROFILE --chrono-file {source}`"
+            + H.hint(out, "chrono_fit", source=source)
         )
     if written:
         foot.append(written)

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from . import hints as H
+
 KEYS = ("elevation_moa", "elevation_mil", "windage_moa", "windage_mil")
 
 
@@ -59,7 +61,7 @@ def view(loads, out, wind_label: str, targets_text: list[str] | None = None, hit
         doc_rows.append({rk: loads[0][2]["rows"][i][rk], "loads": entries})
     foot = [
         "each load zeroed on its own; every cell is the one `coning table PROFILE` prints (wind per "
-        f"{wind_label}: `coning table` with --wind {wind_label.split()[0]} --wind-from 9oclock)",
+        f"{wind_label}: {H.hint(out, 'compare_wind', speed=wind_label.split()[0])})",
     ]
     if hits is not None:
         foot.append(

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import math
 
+from . import hints as H
+
 # --- SI -> the user's units ---------------------------------------------------------------------
 
 
@@ -43,8 +45,7 @@ def wind_error_text(p, out) -> str:
     where = f"from {clock_text(p.wind_error_from)} ({math.degrees(p.wind_error_from) % 360:.0f}°)"
     if not p.wind_error_from_stated:
         return (
-            f"wind-speed SD as a crosswind {where}: the profile gives no wind direction "
-            "(--wind-from, or [wind] from, sets it)"
+            f"wind-speed SD as a crosswind {where}: the profile gives no wind direction ({H.hint(out, 'mc_wind_from')})"
         )
     text = f"wind-speed SD along the wind {where}"
     if abs(math.sin(p.wind_error_from)) < 0.005:
@@ -52,10 +53,9 @@ def wind_error_text(p, out) -> str:
     return text + ("; each zone's along its own" if p.winds > 1 else "")
 
 
-NO_SOURCES = (
-    "no error source given (--mv-sd, --bc-sd, --wind-sd, --wind-dir-sd, --range-sd, --aim-sd): every "
-    "shot flies the same, so the hit probability says only whether the hold hits"
-)
+def no_sources(out) -> str:
+    """The warning of a run with no error source: every shot flies the same."""
+    return H.hint(out, "mc_no_sources")
 
 
 def view(result, prof, out, raw_target: str = ""):
@@ -142,13 +142,13 @@ def view(result, prof, out, raw_target: str = ""):
         f"{t.shots:,} shots at {rng_text} on a {shape}: hit probability {t.hit_probability * 100:.2f} % "
         f"(± {t.hit_probability_se * 100:.2f})"
     )
-    seed_line = f"seed {result.seed} (--seed {result.seed} repeats this run)"
+    seed_line = f"seed {result.seed} ({H.hint(out, 'mc_seed', seed=result.seed)})"
     hold = (
         f"hold {fixed(dial_up / per, 2)} {dial_label} "
         f"{'up' if dial_up >= 0 else 'down'}, {fixed(abs(dial_right) / per, 2)} {dial_label} "
         f"{'right' if dial_right >= 0 else 'left'} (the range-table solution)"
     )
-    warnings = [] if k else [f"warning: {NO_SOURCES}"]
+    warnings = [] if k else [f"warning: {no_sources(out)}"]
     sub = [hold, conditions_text(prof, out)]
     foot = [
         "vertical up and horizontal right of the aim point are positive; SD and ES (extreme spread of all "
@@ -161,10 +161,10 @@ def view(result, prof, out, raw_target: str = ""):
         sub.append(wind_line)
     if p.winds > 1:
         foot.append(
-            f"wind zones: one wind error for all {p.winds} winds along the range (--wind-zones-correlated)"
+            f"wind zones: one wind error for all {p.winds} winds along the range{H.hint(out, 'mc_zones_correlated')}"
             if unc.correlated
-            else f"wind zones: each of the {p.winds} winds along the range read with its own errors "
-            "(--wind-zones-correlated: one for all)"
+            else f"wind zones: each of the {p.winds} winds along the range read with its own errors"
+            f"{H.hint(out, 'mc_zones_each')}"
         )
     for c in p.corrections:
         foot.append(f"{c.name}: {c.detail if c.applied else 'not applied (' + c.detail + ')'}")
@@ -234,7 +234,7 @@ def view(result, prof, out, raw_target: str = ""):
         "source": prof.source,
         "units": out.system,
         "dial_unit": dial,
-        "warnings": [NO_SOURCES] if not k else [],
+        "warnings": [no_sources(out)] if not k else [],
         out.key("range", "range"): clean(out("range", p.distance), 3),
         "seed": result.seed,
         "target": target_doc,

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from xml.sax.saxutils import escape
 
+from . import hints as H
+
 SIZE = 600  # px, the picture's width and height
 HALF = 280  # px from the centre to the edge of the drawn field
 CENTRE = SIZE / 2
@@ -109,8 +111,8 @@ def view(reticle, holds, rt, prof, out, magnification):
             f"each {label} marked subtends {scale:.4g} {label}: holds are in marked {label}, scaled by "
             f"{1 / scale:.4g} (magnification / design)"
             if magnification is not None
-            else f"second focal plane at its design magnification {reticle.design_magnification:g}x "
-            "(--magnification to hold at another)"
+            else f"second focal plane at its design magnification {reticle.design_magnification:g}x"
+            f"{H.hint(out, 'magnification')}"
         )
     else:
         plane = "first focal plane: the holds are the same at every magnification"

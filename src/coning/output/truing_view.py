@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from .. import units as U
 from ..constants import BC_UNIT
+from . import hints as H
 from .render import LABEL, Column, Tabular, clean
 from .views import conditions, conditions_text, mil, moa
 
@@ -66,7 +67,7 @@ def summary(profile, out) -> str | None:
     how = ", ".join(x for x in (t.method, t.date) if x)
     n = len(t.observations)
     src = f" from {n} observation{'s' if n != 1 else ''}" if n else ""
-    return f"trued{f' ({how})' if how else ''}{src}: " + "; ".join(parts) + "; --no-truing ignores it"
+    return f"trued{f' ({how})' if how else ''}{src}: " + "; ".join(parts) + H.hint(out, "no_truing")
 
 
 def summary_doc(profile, out) -> dict | None:
@@ -344,12 +345,13 @@ def fit(res, prof, out, unit: str, *, command: str = "fit", title: str = "", exp
     if res.smoothness is not None:
         foot.append(
             f"priors: each knot of the drag-scale curve 1 ± {res.curve_sd:g}, its second difference per 0.1 Mach "
-            f"0 ± {res.smoothness:g} (--smoothness); the curve is 1 at and above Mach 1.2, linear between knots"
+            f"0 ± {res.smoothness:g}{H.hint(out, 'smoothness')}; the curve is 1 at and above Mach 1.2, linear "
+            "between knots"
         )
     foot += list(explain)
     foot.append(
         "residual = trued prediction - observed; ± SE: the standard errors for the observations' σ (taken as "
-        "known); `coning table --truing-uncertainty` carries them to every range"
+        "known); " + H.hint(out, "truing_uncertainty")
     )
     title = title or f"Fit of muzzle velocity and drag: {prof.name}"
     tabs = []
@@ -374,7 +376,7 @@ def drag(res, prof, out, unit: str) -> tuple[list[Tabular], dict]:
             if res.names
             else [
                 "nothing fitted: no observation reaches below Mach 1.2; true the muzzle velocity there "
-                "(`coning true mv`), or fit a global drag scale with a BC prior (--bc-sd)"
+                "(`coning true mv`), or fit a global drag scale with a BC prior" + H.hint(out, "bc_sd")
             ]
         )
         + [

@@ -11,6 +11,7 @@ import math
 from .. import units as U
 from ..gravity import site_gravity
 from ..jump import ESTABLISHMENT_DISTANCE
+from . import hints as H
 from .notes import text as note_text
 from .notes import texts as note_texts
 from .render import CORE, LABEL, Column, Tabular, clean, fixed, json_rows
@@ -667,7 +668,7 @@ def stability(st, row, profile, out: Out, along=None, verbose: bool = True) -> t
         )
     else:
         items = [i for i in items if i[0] in STABILITY_BRIEF]
-        foot.append("-v/--verbose: every quantity, with the coefficients and their sources")
+        foot.append(f"{H.hint(out, 'verbose')}: every quantity, with the coefficients and their sources")
     tab = _kv("", items, foot)  # the answer first, kept by --quiet
     tab.essential = [f"Sg {st.sg:.3f}: {st.verdict}", f"{b.name} at {'the ' if row is None else ''}{where}"]
     coning_key = out.key("small", "coning_radius")
@@ -835,7 +836,7 @@ def twist(tr, profile, out: Out, verbose: bool = True) -> tuple[Tabular, dict]:
         foot = [f"warning: {w}" for w in tr.warnings()] + drag_notes(profile)
         if why:
             foot.append("the hyper-stable twist is the paper's theory, not a twist to order: use Miller's twists")
-        foot.append("-v/--verbose: the coefficients, the sources and the practical limits")
+        foot.append(f"{H.hint(out, 'verbose')}: the coefficients, the sources and the practical limits")
     tab = _kv("", items, foot)
     tab.essential = [head, *sub]  # the answer first, kept by --quiet
     doc = {
@@ -905,7 +906,7 @@ def no_crosswind(results, profile, out: Out) -> tuple[list[Tabular], dict]:
         )
     else:
         why = "; or ".join(readings) + ": so there is no crosswind jump"
-    hint = "give a crosswind to compute the jump, e.g. --wind 10 --wind-from 9oclock"
+    hint = H.hint(out, "jump_wind")
     title = (
         f"Crosswind aerodynamic jump: {profile.bullet.name}, "
         f"{out('velocity', profile.rifle.muzzle_velocity):.0f} {out.unit('velocity')}"
@@ -1020,8 +1021,7 @@ def jump(results, ranges, profile, out: Out, method: str = "mccoy", verbose: boo
     st = first.stability
     cj = first.coning
     more = [
-        f"applied: {JUMP_DETAILS[method]}; coning's tables and cards apply it ([corrections] jump_method, "
-        "--jump-method)",
+        f"applied: {JUMP_DETAILS[method]}; coning's tables and cards apply it ({H.hint(out, 'jump_method')})",
         f"intermediates: γ0 = W/V per row; R {st.ratio:.4f}, N {cj.cycles}, T_N {st.tn * 1e3:.4f} ms, "
         f"q·S {out('force', st.qs):.4f} {out.label('force')}, "
         f"Sg {st.sg:.4f} ({st.sg_source})",
@@ -1044,7 +1044,7 @@ def jump(results, ranges, profile, out: Out, method: str = "mccoy", verbose: boo
     if verbose:
         foot += more
     else:
-        foot.append("-v/--verbose: the intermediates, each wind's row and what each method is")
+        foot.append(f"{H.hint(out, 'verbose')}: the intermediates, each wind's row and what each method is")
     tabs = [
         Tabular(title="", columns=cols, rows=rows, footer=foot, essential=[headline, *sub])  # kept by --quiet
     ]
@@ -1258,7 +1258,7 @@ def drift(
             "positive = right; from the bore line (a table references it to the zero)",
             *([dr.drag_note] if dr.drag_note else []),
             *([dynamic_warning(dynamic, out, brief=True)] if warning else []),
-            "-v/--verbose: each method explained, the ScF fit, the firing-point intermediates",
+            f"{H.hint(out, 'verbose')}: each method explained, the ScF fit, the firing-point intermediates",
         ]
     tabs = [
         Tabular(

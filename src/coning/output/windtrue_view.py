@@ -6,6 +6,7 @@ from __future__ import annotations
 import math
 
 from .. import units as U
+from . import hints as H
 from .render import LABEL, Column, Tabular, clean
 from .views import clock_text, conditions, conditions_text, mil, moa, wind_reading
 
@@ -40,9 +41,15 @@ def true_wind(res, prof, out, impact_given: str) -> tuple[Tabular, dict]:
     sub = [conditions_text(prof, out)]
     foot = [f"warning: {w}" for w in res.warnings]
     foot += [
-        "printed for this shot, not written into the profile: fly it with "
-        f"--wind {out('wind', res.speed):.1f} --wind-from {math.degrees(res.direction) % 360:.0f}deg "
-        f"({clock_text(res.direction)}), the profile's head or tail component kept",
+        "printed for this shot, not written into the profile: "
+        + H.hint(
+            out,
+            "wind_fly",
+            speed=out("wind", res.speed),
+            bearing=math.degrees(res.direction) % 360,
+            clock=clock_text(res.direction),
+        )
+        + ", the profile's head or tail component kept",
         "an estimate: it takes the whole horizontal miss as wind, and one shot carries the rifle's dispersion; "
         f"each 0.1 mil of the miss is {out('wind', abs(res.per_mil) * 0.1):.2f} {wu} of crosswind here, so a "
         "group's horizontal SD in mil times that is the wind's",
