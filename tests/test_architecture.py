@@ -116,10 +116,7 @@ def test_physics_modules_are_free_of_io_and_cli_imports():
 
 FLAG = re.compile(r"--[a-z]")
 # The string literals naming a flag still outside cli/, per module: this may only shrink.
-FLAGS_NOT_YET_OUT = {
-    "output/card.py": 2,
-    "output/hunting_view.py": 1,
-}
+FLAGS_NOT_YET_OUT: dict[str, int] = {}
 
 
 def _docstrings(tree: ast.AST) -> set[int]:

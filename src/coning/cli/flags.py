@@ -61,6 +61,9 @@ VIEW_HINTS = {
     "truing_uncertainty": "`coning table --truing-uncertainty` carries them to every range",
     "bc_sd": " (--bc-sd)",
     "wind_fly": "fly it with --wind {speed:.1f} --wind-from {bearing:.0f}deg ({clock})",
+    "card_ranges": "at --range",
+    "card_winds": "--wind 0, and --wind W --wind-from 9oclock / 3oclock",
+    "zero_check": "check: coning table --zero {zero:.1f}{unit}",
 }
 
 # the aside of the comment over a [truing] section coning writes (truing.section_text's ``aside``)

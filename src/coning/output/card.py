@@ -20,6 +20,7 @@ from ..constants import BC_UNIT
 from ..records import dataclass
 from ..table import RangeTable
 from ..trajectory import TRANSONIC_MACH, RangeNotReached
+from . import hints as H
 from .notes import texts as note_texts
 from .views import Out, condition_lines, mil, moa
 
@@ -104,7 +105,7 @@ def build_tables(
     if ranges is None:
         ranges, note = default_ranges(probe, profile, out, size)
     else:
-        ranges, note = tuple(ranges), "at --range"
+        ranges, note = tuple(ranges), H.hint(out, "card_ranges")
     base = _table.build(_no_wind(profile), ranges, sg=sg)
     per_wind = tuple(
         WindTables(
@@ -308,8 +309,7 @@ def layout(
 
     notes += [f"{line[0].upper()}{line[1:]}." for line in estimate_notes(p, out)]  # docs/estimation.md
     notes.append(
-        f"coning {__version__}: the numbers of `coning table` for the same inputs "
-        f"(--wind 0, and --wind W --wind-from 9oclock / 3oclock)."
+        f"coning {__version__}: the numbers of `coning table` for the same inputs ({H.hint(out, 'card_winds')})."
     )
     paper = "index" if size == "index" else ("letter" if imperial else "a4")
     return Card(

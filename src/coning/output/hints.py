@@ -29,6 +29,9 @@ PLAIN = {
     "truing_uncertainty": "`coning table` with the truing uncertainty carries them to every range",
     "bc_sd": "",
     "wind_fly": "fly it with a {speed:.1f} wind from {bearing:.0f}deg ({clock})",
+    "card_ranges": "at the ranges given",
+    "card_winds": "no wind, and each wind from 9 and from 3 o'clock",
+    "zero_check": "check: `coning table` zeroed at {zero:.1f} {unit}",
 }
 
 

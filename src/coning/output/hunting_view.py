@@ -11,6 +11,7 @@ import math
 from dataclasses import replace
 
 from ..hunting import Extras
+from . import hints as H
 from .card import Card
 from .render import Column, Tabular, clean, json_rows
 from .views import Out, conditions, conditions_text, mil, moa
@@ -76,7 +77,7 @@ def point_blank(res, out: Out) -> tuple[Tabular, dict]:
         f"at {rng(res.max_range):.0f} {ru}: {out('velocity', at.velocity):.0f} {out.unit('velocity')}, "
         f"{out('energy', at.energy):.0f} {out.label('energy')}, {at.time:.3f} s",
         "level sight line, no wind (the zero is set on a flat range); "
-        f"check: coning table --zero {rng(res.zero_range):.1f}{ru}",
+        + H.hint(out, "zero_check", zero=rng(res.zero_range), unit=ru),
     ]
     tab = Tabular(
         title=title,
