@@ -17,6 +17,7 @@ ARGUMENTS = {
     "set": "--set",
     "unset": "--unset",
     "name": "NAME",
+    "at": "--at",  # wind_truing.true_wind's range
 }
 # how a reader chooses the columns of a table (output/render.COLUMN_HINTS, in the command line's words)
 COLUMN_HINTS = (
@@ -27,6 +28,8 @@ COLUMN_HINTS = (
 # what a library error's ``values["hint"]`` (or ``values["exists"]``) adds, in the words of the command line
 HINTS = {
     "force": "; add --force to replace it",
+    "force_short": "; add --force",
+    "covariance": " (`coning true fit` or `coning true drag` with --write records one)",
     "out": "; to write somewhere else give --out FILE",
     "set_form": ", e.g. --set 'rifle.zero_range=100 yd'",
     "set_length": (
@@ -34,6 +37,60 @@ HINTS = {
         "check, needs it)"
     ),
 }
+
+
+# what an output view's ``hints.hint(out, code)`` says, in the words of the command line (output/hints.PLAIN:
+# the codes and the words without flags); the CLI gives them to every view with the unit system (``out``)
+VIEW_HINTS = {
+    "verbose": "-v/--verbose",
+    "chrono_fit": "`coning true fit PROFILE --chrono-file {source}`",
+    "compare_wind": "`coning table` with --wind {speed} --wind-from 9oclock",
+    "jump_wind": "give a crosswind to compute the jump, e.g. --wind 10 --wind-from 9oclock",
+    "jump_method": "[corrections] jump_method, --jump-method",
+    "mc_wind_from": "--wind-from, or [wind] from, sets it",
+    "mc_no_sources": (
+        "no error source given (--mv-sd, --bc-sd, --wind-sd, --wind-dir-sd, --range-sd, --aim-sd): every "
+        "shot flies the same, so the hit probability says only whether the hold hits"
+    ),
+    "mc_seed": "--seed {seed} repeats this run",
+    "mc_zones_correlated": " (--wind-zones-correlated)",
+    "mc_zones_each": " (--wind-zones-correlated: one for all)",
+    "magnification": " (--magnification to hold at another)",
+    "no_truing": "; --no-truing ignores it",
+    "smoothness": " (--smoothness)",
+    "truing_uncertainty": "`coning table --truing-uncertainty` carries them to every range",
+    "bc_sd": " (--bc-sd)",
+    "wind_fly": "fly it with --wind {speed:.1f} --wind-from {bearing:.0f}deg ({clock})",
+    "card_ranges": "at --range",
+    "card_winds": "--wind 0, and --wind W --wind-from 9oclock / 3oclock",
+    "zero_check": "check: coning table --zero {zero:.1f}{unit}",
+}
+
+# the aside of the comment over a [truing] section coning writes (truing.section_text's ``aside``)
+TRUING_ASIDE = "--no-truing ignores it; `coning true clear` removes it"
+
+# what a library sentence's ``Said.hint`` adds (the values fill it), in the words of the command line
+SAID = {
+    "azimuth": " (or --azimuth)",
+    "wind_from": " (or --wind-from 9oclock)",
+    "keep_aero": ", or --keep-aero keeps them",
+    "keep_truing": "; --keep-truing keeps it",
+    "set_key": ": --set '{key}={example}'",
+    "from": ": --from NAME (coning profile list)",
+    "set_or_unset": lambda keys: "; give your bullet's values with --set, or " + " ".join(f"--unset {k}" for k in keys),
+    "set_name": "; --set 'bullet.name=...' to match",
+    "set_them": " (--set them to replace)",
+    "set_click": ": --set 'rifle.click=0.25 MOA' (or '0.1 mil')",
+}
+
+
+def said(text: str) -> str:
+    """A library sentence with the command line's hint added (``notes.Said``; other text as it is)."""
+    hint = getattr(text, "hint", None)
+    if hint is None:
+        return str(text)
+    more = SAID[hint]
+    return str(text) + (more(**text.values) if callable(more) else more.format(**text.values))
 
 
 def flag(key: str) -> str:
@@ -45,7 +102,10 @@ def message(exc) -> str:
     """A library error's one line, with the flag in place of the library's name for the input and the
     command line's hint, if any."""
     key, detail, values = getattr(exc, "key", None), getattr(exc, "detail", None), getattr(exc, "values", {})
-    text = str(exc) if key is None or detail is None else f"{flag(key)}{exc.sep}{detail}"
+    if isinstance(getattr(exc, "problems", None), list):  # a ProfileError: its problems may carry hints
+        text = exc.line(said)
+    else:
+        text = str(exc) if key is None or detail is None else f"{flag(key)}{exc.sep}{detail}"
     if values.get("exists"):
         text += HINTS["force"]
     if values.get("hint") in HINTS:
