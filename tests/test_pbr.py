@@ -133,3 +133,22 @@ def test_bad_vital_zone(paper, vital):
 
     with pytest.raises(InputError, match="vital zone"):
         pbr.point_blank(paper, vital)
+
+
+def test_a_compass_wind_is_not_listed_by_the_calm_pbr(coning, tmp_path):
+    """A profile whose wind is a true bearing (wind.reference = "compass", [site] azimuth): pbr flies no wind,
+    so neither its text nor its JSON states the bearing (it was a traceback on the missing azimuth)."""
+    text = P.read_text("m118lr-175")[1].replace(
+        '[wind]\nspeed = "0 mph"\nfrom = "9 oclock"',
+        '[wind]\nreference = "compass"\nspeed = "10 mph"\nfrom = "250 deg"\n\n[site]\nazimuth = "340 deg"',
+    )
+    assert 'reference = "compass"' in text
+    (tmp_path / "compass.toml").write_text(text, encoding="utf-8")
+    p = coning("pbr", str(tmp_path / "compass.toml"), "--vital", "6in")
+    assert p.returncode == 0, p.stderr
+    assert "true" not in p.stdout and "no wind" in p.stdout
+    p = coning("pbr", str(tmp_path / "compass.toml"), "--vital", "6in", "--format", "json")
+    assert p.returncode == 0, p.stderr
+    import json
+
+    assert json.loads(p.stdout)["conditions"]["wind_from_true_deg"] is None

@@ -54,6 +54,9 @@ zero_range = "100 yd"
 """
 
 
+DENSITY_COMPASS = ["--density-altitude", "5000ft", "--wind", "10", "--wind-from", "250deg", "--wind-ref", "compass"]
+DENSITY_COMPASS += ["--azimuth", "340"]
+ALTIMETER = ["--pressure", "30.10inHg", "--pressure-ref", "sea-level", "--altitude", "5000ft"]
 CHRONO_SAMPLE = Path(__file__).resolve().parents[1] / "data" / "chrono" / "labradar-sr0007.csv"
 PREPARED = [  # profiles the samples read, made by coning itself (docs/conditions.md, docs/truing.md)
     [
@@ -82,6 +85,7 @@ PREPARED = [  # profiles the samples read, made by coning itself (docs/condition
         "{scratch}/cond.toml",
     ],
     ["profile", "new", "trued", "--from", "6.5cm-140-eldm", "--out", "{scratch}/trued.toml"],
+    ["profile", "new", "chrono", "--from", "6.5cm-140-eldm", "--out", "{scratch}/chrono.toml"],
     ["true", "mv", "{scratch}/trued.toml", "--at", "1000yd", "--observed", "9.29mil", "--write"],
     ["true", "drag", "{scratch}/trued.toml", "--at", "1600yd", "--observed", "22.31mil", "--write", "--force"],
 ]
@@ -126,6 +130,7 @@ MEASURED_PROFILE = MINIMAL_PROFILE.replace('name = "minimal"', 'name = "measured
 ZONED = (
     'zones = ["300yd:8mph@10oclock", { start = "600 yd", speed = "5 mph", from = "2 oclock", vertical = "1 mph" }]\n'
 )
+FIELD_WIND = '[wind]\nreference = "compass"\nspeed = "10 mph"\nfrom = "250 deg"\n\n[site]\nazimuth = "340 deg"'
 SWEEP_PREPARED = [  # an imported a7p: the a7p written by coning from a bundled profile, read back
     ["profile", "export", "6.5cm-140-eldm", "--out", "{scratch}/device.a7p"],
     ["profile", "import", "{scratch}/device.a7p", "device", "--out", "{scratch}/device.toml"],
@@ -152,6 +157,20 @@ def prepare(scratch: Path) -> None:
         bundled.replace('name = "m118lr-175"', 'name = "zoned"').replace("[wind]\n", "[wind]\n" + ZONED),
         encoding="utf-8",
     )
+    # no bullet length: estimated from the weight and construction, with its SD (docs/estimation.md)
+    (scratch / "estimated.toml").write_text(
+        bundled.replace('name = "m118lr-175"', 'name = "estimated"').replace('length = "1.240 in"\n', ""),
+        encoding="utf-8",
+    )
+    # what a Kestrel reads (docs/conditions.md): a density altitude and a compass wind with the azimuth of fire
+    (scratch / "field.toml").write_text(
+        bundled.replace('name = "m118lr-175"', 'name = "field"')
+        .replace('[atmosphere]\nstandard = "icao"\n', '[atmosphere]\ndensity_altitude = "5000 ft"\n')
+        .replace('[wind]\nspeed = "0 mph"\nfrom = "9 oclock"', FIELD_WIND),
+        encoding="utf-8",
+    )
+    chrono = CHRONO_SAMPLE.read_text(encoding="utf-8")  # a device line that disagrees with the shots: a warning
+    (scratch / "chrono-off.csv").write_text(chrono.replace("Average,2701.60", "Average,2705.00"), encoding="utf-8")
     user = P.user_dir()  # profile list: a user's own profile and a broken one beside the bundled ones
     user.mkdir(parents=True, exist_ok=True)
     (user / "mine.toml").write_text(MINIMAL_PROFILE.replace('name = "minimal"', 'name = "mine"'), encoding="utf-8")
@@ -169,6 +188,35 @@ def samples(scratch: Path) -> list[list[str]]:
     from coning import profile as P
 
     minimal = scratch / "minimal.toml"
+    field_commands = [  # with the air and wind as a Kestrel gives them (docs/conditions.md)
+        ["montecarlo", "m118lr-175", "--range", "500", "--shots", "30", "--seed", "4"],
+        ["simulate", "m118lr-175", "--duration", "0.03"],
+        ["true", "mv", "m118lr-175", "--at", "800yd", "--observed", "7.3mil"],
+        ["true", "drag", "m118lr-175", "--at", "1200yd", "--observed", "14mil"],
+        ["true", "fit", "m118lr-175", "--at", "600yd", "--observed", "4.6mil", "--at", "900yd", "--observed", "8.6mil"],
+        ["true", "sight", "m118lr-175", "--dialed", "10mil", "--moved", "35.28in", "--at", "100yd"],
+        ["true", "wind", "m118lr-175", "--at", "800yd", "--impact", "0.3mil-right"],
+        ["reticle", "m118lr-175", "--range", "500"],
+        ["wez", "m118lr-175", "--range", "500", "--max-shots", "200", "--interval", "20%"],
+    ]
+    e = str(scratch / "estimated.toml")
+    estimated_commands = [  # the bullet's length estimated, with its SD (docs/estimation.md)
+        ["table", e],
+        ["drift", e],
+        ["jump", e, "--wind", "10"],
+        ["stability", e],
+        ["twist", e],
+        ["profile", "show", e],
+        ["montecarlo", e, "--range", "500", "--shots", "30", "--seed", "4"],
+        ["pbr", e, "--vital", "6in"],
+        ["true", "mv", e, "--at", "800yd", "--observed", "7.3mil"],
+        ["true", "drag", e, "--at", "1200yd", "--observed", "14mil"],
+        ["true", "fit", e, "--at", "600yd", "--observed", "4.6mil", "--at", "900yd", "--observed", "8.6mil"],
+        ["true", "sight", e, "--dialed", "10mil", "--moved", "35.28in", "--at", "100yd"],
+        ["true", "wind", e, "--at", "800yd", "--impact", "0.3mil-right"],
+        ["reticle", e, "--range", "500"],
+        ["wez", e, "--range", "500", "--max-shots", "200", "--interval", "20%"],
+    ]
     runs: list[list[str]] = []
     for name in P.bundled_names():
         for units in ("imperial", "metric"):
@@ -392,6 +440,28 @@ def samples(scratch: Path) -> list[list[str]]:
             ],
             ["true", "wind", "m118lr-175", "--at", "800yd", "--impact", "0.3mil-right", *u],
             ["true", "wind", "--wind-zone", "300yd:15mph@3oclock", "--at", "800yd", "--impact", "2moa-left", *u],
+            *[[*c, *field, *u] for c in field_commands for field in (DENSITY_COMPASS, ALTIMETER)],
+            ["pbr", str(scratch / "field.toml"), "--vital", "6in", *u],
+            ["pbr", "m118lr-175", "--vital", "6in", *ALTIMETER, *u],
+            *[[*c, *u] for c in estimated_commands],
+            ["chrono", "import", str(scratch / "chrono-off.csv"), *u],
+            ["chrono", "import", str(CHRONO_SAMPLE), "--write", str(scratch / "chrono.toml"), "--force", *u],
+            ["true", "drag", "6.5cm-140-eldm", "--at", "600yd", "--observed", "4.3mil", *u],  # supersonic: a note
+            ["true", "drag", "6.5cm-140-eldm", "--at", "1600yd", "--observed", "22.5mil", "--bc-sd", "3%", *u],
+            [  # one observation far off: warnings
+                "true",
+                "fit",
+                "6.5cm-140-eldm",
+                *("--at", "600yd", "--observed", "4.1mil", "--at", "800yd", "--observed", "6.4mil"),
+                *("--at", "1000yd", "--observed", "11mil", "--sigma", "0.1mil"),
+                *u,
+            ],
+            [  # a trued profile's MV overridden, its MV SD given
+                "wez",
+                str(scratch / "trued.toml"),
+                *("--range", "600", "--mv", "2700fps", "--mv-sd", "12", "--max-shots", "300"),
+                *u,
+            ],
         ]
     runs += [
         [
@@ -547,6 +617,22 @@ def sweep(scratch: Path, prof: str, units: str, index: int = 0) -> list[list[str
             *(*ZONES, "--wind-zones-correlated", "--jump-method", "litz", "--drift-method", "litz", *u),
         ],
     ]
+    other = "paper-308-168" if Path(prof).stem == "m118lr-175" else "m118lr-175"
+    runs += [  # the WEZ (cheap: few shots, a wide interval), reticle holds, loads compared, the wind trued
+        ["wez", prof, "--range", f"{near},{far}", "--max-shots", "200", "--interval", "20%", "--seed", "1", *u],
+        [
+            "wez",
+            prof,
+            *("--range", mid, "--target", "10in", "--target", "silhouette:18x30in", "--max-shots", "200"),
+            *("--interval", "20%", "--only", "precision,mv,wind_speed", *CONDITIONS, *ZONES, *u),
+        ],
+        ["reticle", prof, "--range", f"{near},{mid}", "--wind", "10", "--wind-from", "3oclock", *u],
+        ["reticle", prof, "--reticle", "moa-hash", "--magnification", "5", "--range", mid, *CONDITIONS, *ZONES, *u],
+        ["compare", prof, other, "--range", f"{near},{far}", *u],
+        ["compare", prof, other, "--range", mid, "--target", "18x30in", *CONDITIONS, *u],
+        ["true", "wind", prof, "--at", mid, "--impact", "0.3mil-right", *u],
+        ["true", "wind", prof, "--at", far, "--impact", "2moa-left", *CONDITIONS, *ZONES, *u],
+    ]
     if aero:
         simulate = [
             ["--duration", "0.04"],
@@ -594,6 +680,11 @@ def sweep_runs(scratch: Path) -> list[list[str]]:
     for k, prof in enumerate(sweep_profiles(scratch)):
         for units in ("imperial", "metric"):
             runs += sweep(scratch, prof, units, k)
+    for units in ("imperial", "metric"):  # a chronograph file (the only document of a file, not a profile)
+        runs += [
+            ["chrono", "import", str(CHRONO_SAMPLE), "--units", units],
+            ["chrono", "import", str(scratch / "chrono-off.csv"), "--distance", "0ft", "--units", units],
+        ]
     return runs + SWEEP_EXTRA
 
 
@@ -760,7 +851,16 @@ def merge(old: dict | None, new: dict, path: str, changes: list[tuple[str, str]]
 INCOMPATIBLE = ("widened", "optional", "removed")
 
 NO_ERRORS = "always null: this truing has no standard errors (`coning true fit` gives them)"
-REVIEWED = {  # what no document can show, typed from the code that builds it (output/truing_view.py, views.py)
+HELD_MV = "always null: `coning true drag` holds the muzzle velocity (`coning true fit` fits both)"
+CALM = "always null: `coning pbr` flies no wind (a level, calm sight-in), so a compass wind's bearing does not apply"
+REVIEWED = {  # what no document can show, typed from the code that builds it (output/truing_view.py, views.py);
+    # a dotted key is a key within an object (a unit system's variant lacking it is skipped)
+    "coning.pbr": {"conditions.wind_from_true_deg": {"type": "null", "description": CALM}},
+    "coning.true.drag": {
+        "standard_errors.muzzle_velocity_fps": {"type": "null", "description": HELD_MV},
+        "standard_errors.muzzle_velocity_mps": {"type": "null", "description": HELD_MV},
+        "standard_errors.correlation": {"type": "null", "description": HELD_MV},
+    },
     "coning.true.mv": {"warnings": {"items": {"type": "string"}}},
     "coning.twist": {"warnings": {"items": {"type": "string"}}},
     "coning.true.sight": {
@@ -775,7 +875,13 @@ def reviewed(name: str, schema: dict) -> dict:
     out = copy.deepcopy(schema)
     for variant in variants(out).values():
         for key, patch in REVIEWED.get(name, {}).items():
-            variant["properties"][key].update(patch)
+            node = variant
+            for part in key.split("."):
+                node = node.get("properties", {}).get(part)
+                if node is None:
+                    break
+            if node is not None:
+                node.update(patch)
     return out
 
 
@@ -784,20 +890,23 @@ def unreviewed_gaps(name: str, schema: dict) -> list[str]:
     those of ``REVIEWED``."""
     gaps = []
 
-    def walk(node: dict, path: str, known: bool) -> None:
+    known = REVIEWED.get(name, {})
+
+    def walk(node: dict, path: str, key: str | None) -> None:
         types = _types(node)
-        if not known and (types == ["null"] or ("array" in types and "items" not in node and "maxItems" not in node)):
+        gap = types == ["null"] or ("array" in types and "items" not in node and "maxItems" not in node)
+        if gap and key not in known:
             gaps.append(path)
         for k, sub in node.get("properties", {}).items():
-            walk(sub, f"{path}.{k}", False)
+            walk(sub, f"{path}.{k}", f"{key}.{k}" if key else None)
         if isinstance(node.get("items"), dict):
-            walk(node["items"], f"{path}[]", False)
+            walk(node["items"], f"{path}[]", None)
         if isinstance(node.get("additionalProperties"), dict):
-            walk(node["additionalProperties"], f"{path}.*", False)
+            walk(node["additionalProperties"], f"{path}.*", None)
 
     for system, variant in variants(schema).items():
         for k, sub in variant.get("properties", {}).items():
-            walk(sub, f"{system or '(top)'}.{k}", k in REVIEWED.get(name, {}))
+            walk(sub, f"{system or '(top)'}.{k}", k)
     return gaps
 
 

@@ -27,7 +27,10 @@ def _as_flown(p):
     listed among its conditions)."""
     from ..model import ShotSpec, Site
 
-    return replace(p, wind=replace(p.wind, speed=0.0, zones=(), zone_sds=()), site=Site(), shot=ShotSpec())
+    calm = replace(p.field_inputs, wind_bearing=None)  # no wind flown: a compass wind's bearing does not apply
+    return replace(
+        p, wind=replace(p.wind, speed=0.0, zones=(), zone_sds=()), site=Site(), shot=ShotSpec(), field_inputs=calm
+    )
 
 
 def point_blank(res, out: Out) -> tuple[Tabular, dict]:
