@@ -5,6 +5,8 @@ with a byte-order mark are read."""
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import pytest
 
 BAND_PROFILE = """\
@@ -223,3 +225,37 @@ def test_a_drag_table_that_is_a_device_or_a_folder_is_refused_without_reading_it
         .replace("[rifle]", f'[bullet.drag_table]\nfile = "{name}"\n[rifle]')
     )
     _one_line_refusal(coning("table", prof), "bullet.drag_table.file: cannot read", says)
+
+
+@pytest.mark.parametrize(
+    "args, flag",
+    [
+        (["true", "fit", "6.5cm-140-eldm", "--observations"], "--observations"),
+        (["true", "fit", "6.5cm-140-eldm", "--chrono-file"], "--chrono-file"),
+        (["chrono", "import"], "FILE"),
+    ],
+)
+@pytest.mark.parametrize(
+    "name, says", [("/dev/zero", "not a regular file (a pipe or a device)"), (".", "is a directory")]
+)
+def test_an_observations_or_chronograph_file_that_is_a_device_or_a_folder_is_refused_unread(
+    coning, tmp_path, args, flag, name, says
+):
+    """``profile.read_small_text`` reads them: /dev/zero would never end, a folder is no file."""
+    _one_line_refusal(coning(*args, name), f"{flag} {name}: {says}")
+
+
+def test_a_chronograph_file_too_large_is_refused(coning, tmp_path):
+    big = tmp_path / "big.csv"
+    big.write_text("distance,velocity\n" + "0,2700\n" * 200_000, encoding="utf-8")
+    _one_line_refusal(coning("chrono", "import", big), f"FILE {big}: too large", "a chronograph file is at most 1 MiB")
+
+
+def test_the_truing_writers_read_a_deep_profile_bounded(coning, tmp_path):
+    """``chrono import --write`` and ``true clear`` check the [truing] section as the profile is decoded."""
+    deep = tmp_path / "deep.toml"
+    deep.write_text("a = " + "[" * 1000 + "]" * 1000 + "\n", encoding="utf-8")
+    chrono = Path(__file__).parent / "data" / "chrono" / "labradar-sr0007.csv"
+    for args in (["chrono", "import", chrono, "--write", deep], ["true", "clear", deep]):
+        _one_line_refusal(coning(*args), "deep.toml", "nested too deeply")
+    assert deep.read_text(encoding="utf-8").startswith("a = [[")

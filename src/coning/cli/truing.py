@@ -200,7 +200,7 @@ def _check_write_first(profile_ref, write: bool, force: bool) -> None:
     from ..errors import OutputError
 
     dest = T.destination(profile_ref)
-    if T.has_section(dest.text) and not force:
+    if T.has_section(dest.text, str(dest.path)) and not force:
         raise OutputError(f"--write: {dest.path} already has a [truing] section; add --force to replace it")
 
 
@@ -722,23 +722,19 @@ def _notes(res, fmt: str) -> None:
             note(f"note: {n}")
 
 
+READ_AS = {"--observations": "an observations file", "--chrono-file": "a chronograph file"}
+
+
 def _read(path: str, flag: str) -> str:
-    """A text file given by a flag: a byte-order mark (spreadsheets write one) is skipped, a file too large
-    to be an observations or chronograph file is refused before it is read."""
+    """A text file given by a flag (an observations or chronograph file), read by ``profile.read_small_text``:
+    a byte-order mark skipped, at most 1 MiB read, a directory, pipe or device refused unread; any failure is
+    one line naming the flag and the file (exit 2)."""
     from .. import profile as P
-    from ..errors import IOFailure
 
     try:
-        size = Path(path).stat().st_size if Path(path).is_file() else 0
-        if size > P.MAX_FILE_BYTES:
-            raise UsageProblem(P.too_large(f"{flag} {path}", size, "a text file of readings"))
-        return Path(path).read_text(encoding="utf-8-sig")
-    except FileNotFoundError:
-        raise UsageProblem(f"{flag} {path}: no such file") from None
-    except UnicodeDecodeError:
-        raise UsageProblem(f"{flag} {path}: not a UTF-8 text file") from None
-    except OSError as exc:
-        raise IOFailure(f"{flag} {path}: cannot read: {exc.strerror or exc}") from None
+        return P.read_small_text(Path(path), READ_AS.get(flag, "a chronograph file"))
+    except ValueError as exc:
+        raise UsageProblem(f"{flag} {path}: {exc}") from None
 
 
 def uncertainty_of(prof, ranges, build) -> list[float]:

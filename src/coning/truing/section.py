@@ -167,13 +167,13 @@ def destination(ref: str | None) -> Destination:
     return Destination(Path(source), text, None)
 
 
-def has_section(text: str) -> bool:
-    import tomllib
+def has_section(text: str, source: str = "the profile") -> bool:
+    """Whether the profile text has a [truing] table. Decoded as ``profile.decode`` does (at most
+    ``MAX_FILE_BYTES``, nested at most ``MAX_NESTING`` deep): a hostile file is a ProfileError naming
+    ``source``, not a RecursionError."""
+    from .. import profile as P
 
-    try:
-        return "truing" in tomllib.loads(text)
-    except tomllib.TOMLDecodeError:
-        return False
+    return "truing" in P.decode(source, text)
 
 
 def write(ref: str | None, t: Truing, system: U.System, *, force: bool, tool: str) -> Destination:
@@ -188,7 +188,7 @@ def write(ref: str | None, t: Truing, system: U.System, *, force: bool, tool: st
     from ..errors import OutputError
 
     dest = destination(ref)
-    if has_section(dest.text) and not force:
+    if has_section(dest.text, str(dest.path)) and not force:
         raise OutputError(f"{dest.path}: already has a [truing] section; add --force to replace it")
     if dest.copied_from is not None and dest.path.exists():
         raise OutputError(f"{dest.path}: exists (a user profile named {dest.copied_from!r}); add --force")
@@ -224,7 +224,7 @@ def clear(ref: str | None) -> Path:
     dest = destination(ref)
     if dest.copied_from is not None:
         raise InputError(f"{dest.copied_from}: a bundled profile has no [truing] to clear")
-    if not has_section(dest.text):
+    if not has_section(dest.text, str(dest.path)):
         raise InputError(f"{dest.path}: has no [truing] section")
     new_text = strip_section(dest.text)
     if has_section(new_text):
