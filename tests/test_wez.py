@@ -214,3 +214,63 @@ def test_only_the_precision_from_the_command_line_is_the_erf_product_within_the_
         exact = erf(10 * INCH / (2 * math.sqrt(2) * s)) * erf(16 * INCH / (2 * math.sqrt(2) * s))
         assert r["hit_probability_low"] <= exact <= r["hit_probability_high"]
         assert r["budget"]["precision"] == 1.0
+
+
+# --- issue 24 item 2: a chronograph import's MV SD feeds the WEZ and the Monte Carlo ---------------------------
+
+CHRONO = Path(__file__).parent / "data" / "chrono" / "labradar-sr0007.csv"
+STRING_SD_FPS = 9.18  # the file's own "Stats - Std. Dev" line (the five shots' sample SD), printed to 0.01
+
+
+def _chrono_imported(coning, tmp_path) -> Path:
+    ref = tmp_path / "chrono.toml"
+    p = coning("profile", "new", "chrono", "--from", "6.5cm-140-eldm", "--out", ref)
+    assert p.returncode == 0, p.stderr
+    p = coning("chrono", "import", CHRONO, "--write", ref)
+    assert p.returncode == 0, p.stderr
+    return ref
+
+
+def test_chrono_import_stores_the_strings_sd_in_truing(coning, tmp_path):
+    ref = _chrono_imported(coning, tmp_path)
+    assert 'muzzle_velocity_sd = "9.183 ft/s"' in ref.read_text(encoding="utf-8")
+    t = P.load(str(ref)).truing
+    assert t.muzzle_velocity_sd / 0.3048 == pytest.approx(STRING_SD_FPS, abs=0.006)
+    # the covariance holds the standard error of the mean, SD / sqrt(5): not the shot-to-shot SD
+    assert math.sqrt(t.covariance[0][0]) == pytest.approx(t.muzzle_velocity_sd / math.sqrt(5), rel=1e-3)
+    # a later drag truing keeps the MV, and the string's SD with it
+    p = coning("true", "drag", ref, "--at", "1600yd", "--observed", "22.5mil", "--write", "--force")
+    assert p.returncode == 0, p.stderr
+    assert P.load(str(ref)).truing.muzzle_velocity_sd == t.muzzle_velocity_sd
+
+
+def test_wez_takes_the_chronograph_strings_sd_unless_mv_sd_is_given(coning, coning_json, tmp_path):
+    ref = _chrono_imported(coning, tmp_path)
+    sd = P.load(str(ref)).truing.muzzle_velocity_sd / 0.3048
+    run = ("wez", ref, "--range", "800", "--max-shots", "500", "--seed", "4")
+    u = coning_json(*run)["uncertainty"]
+    assert u["mv_sd_source"] == "chronograph string SD from [truing]"
+    assert u["mv_sd_fps"] == pytest.approx(sd, abs=1e-3)
+    # shot-to-shot: independent of the fit's drag error, so no MV-drag correlation is taken
+    assert u["mv_drag_correlation"] == 0.0 and u["correlation_source"] == "none"
+    assert "MV 9.18 ft/s (chronograph string SD from [truing])" in coning(*run).stdout
+    u = coning_json(*run, "--mv-sd", "15")["uncertainty"]
+    assert u["mv_sd_source"] == "--mv-sd" and u["mv_sd_fps"] == 15.0
+
+
+def test_montecarlo_takes_the_chronograph_strings_sd_as_its_mv_sd(coning, coning_json, tmp_path):
+    ref = _chrono_imported(coning, tmp_path)
+    sd = P.load(str(ref)).truing.muzzle_velocity_sd / 0.3048
+    run = ("montecarlo", ref, "--range", "1000", "--shots", "2000", "--seed", "7", "--no-sources")
+    doc = coning_json(*run)
+    assert doc["uncertainty"]["mv_sd_source"] == "chronograph string SD from [truing]"
+    assert doc["uncertainty"]["mv_sd_fps"] == pytest.approx(sd, abs=1e-3)
+    assert doc["sd_vertical_mil"] > 0  # without it (no --mv-sd, no other source) the shots would not spread
+    # the same draws as that SD given by the flag: the same shots
+    flagged = coning_json(*run, "--mv-sd", f"{sd:.6f}")
+    assert flagged["uncertainty"]["mv_sd_source"] == "--mv-sd"
+    assert flagged["sd_vertical_mil"] == pytest.approx(doc["sd_vertical_mil"], rel=1e-4)
+    text = coning(*run).stdout
+    assert "MV SD 9.18 ft/s: chronograph string SD from [truing] (--mv-sd overrides)" in text
+    plain = coning_json("montecarlo", "6.5cm-140-eldm", "--range", "1000", "--shots", "200", "--seed", "7")
+    assert plain["uncertainty"]["mv_sd_source"] == "none" and plain["uncertainty"]["mv_sd_fps"] == 0.0

@@ -242,6 +242,9 @@ class Truing:
     # "drag_scale@M" (the multiplier at the drag-curve knot at Mach M, e.g. "drag_scale@0.90").
     covariance_parameters: tuple[str, ...] = ()
     covariance: tuple[tuple[float, ...], ...] = ()
+    # The chronograph string's shot-to-shot SD of the muzzle velocity (m/s; ``coning chrono import --write``):
+    # the MV SD ``coning wez`` and ``coning montecarlo`` use unless --mv-sd is given (issue 24 item 2).
+    muzzle_velocity_sd: float | None = None
 
     @property
     def empty(self) -> bool:

@@ -137,6 +137,7 @@ _SCHEMA: dict[str, Any] = {
         "method": "str",
         "date": "str",
         "muzzle_velocity": ("q", "velocity"),
+        "muzzle_velocity_sd": ("q", "velocity"),
         "drag_scale": "list",
         "sight_scale": "num",
         "observations": "list",
@@ -913,9 +914,11 @@ def _truing(r: _Reader, t: dict, rifle: Rifle | None) -> Truing | None:
             if v is not None:
                 errors[key] = v
     names, matrix = _covariance(r, t.get("covariance", {}))
+    string_sd = r.quantity(t, "muzzle_velocity_sd", "truing.", "velocity", sign="non-negative")
     if len(r.problems) > before:
         return None
     return Truing(
+        muzzle_velocity_sd=string_sd,
         covariance_parameters=names,
         covariance=matrix,
         muzzle_velocity=mv,

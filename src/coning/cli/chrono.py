@@ -103,12 +103,18 @@ def register(app, profile_app) -> None:
                 standard_errors={"muzzle_velocity": mv_se} if mv_se is not None else None,
                 keep=("drag",),
                 covariance=(res.names, res.covariance),
+                muzzle_velocity_sd=first.sd,  # None for one shot: no SD measured, none stored
             )
             _write(write, prof, t, out, force, "coning chrono import")
             written = (
                 f"written to {write}'s [truing]: muzzle velocity {out('velocity', res.muzzle_velocity):.1f} ± "
-                f"{out('velocity', mv_se):.1f} {vu} (standard error of the mean); the string's SD "
-                f"{out('velocity', shot_sd):.1f} {vu} is `coning montecarlo --mv-sd`"
+                f"{out('velocity', mv_se):.1f} {vu} (standard error of the mean)"
+                + (
+                    f" and the string's SD {out('velocity', shot_sd):.1f} {vu} (muzzle_velocity_sd: the MV SD of "
+                    "`coning wez` and `coning montecarlo` unless --mv-sd is given)"
+                    if first.sd is not None
+                    else "; one shot: no SD stored (give `coning wez --mv-sd`)"
+                )
             )
         tab, doc = V.stats(series, file, out, written)
         if fmt not in ("table", "markdown") and not quiet():

@@ -25,7 +25,11 @@ from .common import (
 PANEL = "Uncertainties (one standard deviation)"
 # flag -> (default as the user sees it, help)
 DEFAULTS = {
-    "mv_sd": ("10ft/s", "Muzzle-velocity SD; default 10 ft/s, or the [truing.covariance]'s."),
+    "mv_sd": (
+        "10ft/s",
+        "Muzzle-velocity SD; default the chronograph string's SD in [truing] (coning chrono import --write), "
+        "else the [truing.covariance]'s, else 10 ft/s.",
+    ),
     "bc_sd": ("2%", "Drag/BC SD: a percentage such as 2% or a BC in lb/in²; default 2%, or the [truing.covariance]'s."),
     "wind_call_sd": ("1.5mph", "Wind-call SD of the speed (bare number: mph / m/s); default 1.5 mph."),
     "wind_dir_sd": ("10deg", "Wind-call SD of the direction (bare number: degrees; or 0.5oclock); default 10°."),
@@ -43,6 +47,7 @@ DEFAULTS = {
     ),
 }
 TRUING_KEYS = {"mv_sd": "mv", "bc_sd": "bc"}
+M_STRING_SD = "chronograph string SD from [truing]"  # the source of an MV SD from [truing] muzzle_velocity_sd
 FLAGS = {
     "mv": "--mv-sd",
     "bc": "--bc-sd",
@@ -183,6 +188,11 @@ def errors_from(raw: dict, prof, out, distance: float, group_shots: int, correla
     if raw["zero_sd"] is None:
         sources["zero"] = "default (precision SD / sqrt 5)"
     truing_mv, truing_drag = raw["mv_sd"] is None, raw["bc_sd"] is None
+    string_sd = prof.truing.muzzle_velocity_sd if prof.truing is not None else None
+    if truing_mv and string_sd is not None:
+        # the string's shot-to-shot spread is what a first round's MV carries; it is independent of a fit's
+        # drag error, so the covariance's MV (the standard error of the trued mean) and correlation are not used
+        mv, sources["mv"], truing_mv = string_sd, M_STRING_SD, False
     if only is not None:
         values = dict(mv=mv, bc=bc, wind=wind, wind_dir=wdir, range=rng, aim=precision, cant=cant, zero=zero)
         for s in values:

@@ -70,6 +70,8 @@ def section_text(t: Truing, system: U.System, *, tool: str) -> str:
         doc["date"] = t.date
     if t.muzzle_velocity is not None:
         doc["muzzle_velocity"] = q(t.muzzle_velocity, vel, "velocity", 3)
+    if t.muzzle_velocity_sd is not None:  # the chronograph string's shot-to-shot SD
+        doc["muzzle_velocity_sd"] = q(t.muzzle_velocity_sd, vel, "velocity", 3)
     if t.drag_scale:
         doc["drag_scale"] = [[round(m, 5), round(f, 6)] for m, f in t.drag_scale]
     if t.sight_scale != 1.0:
@@ -248,12 +250,14 @@ def record(
     keep: tuple[str, ...] = (),
     sight_scale: float | None = None,
     covariance: tuple[tuple[str, ...], tuple[tuple[float, ...], ...]] | None = None,
+    muzzle_velocity_sd: float | None = None,
 ) -> Truing:
     """The [truing] to write: this command's result, with what it kept of the profile's current truing
     (``keep``: "mv" and/or "drag", with the observations they came from; the sight scale always).
 
     ``covariance``: (names, matrix) of this command's fit; the kept part of the old covariance (its muzzle
-    velocity with "mv", its drag parameters with "drag") is joined to it block-diagonally."""
+    velocity with "mv", its drag parameters with "drag") is joined to it block-diagonally.
+    ``muzzle_velocity_sd``: a chronograph string's shot-to-shot SD (kept from the old truing with "mv")."""
     old = profile.truing
     kept_obs = tuple(o for o in (old.observations if old else ()) if o.used_for in keep)
     mv = muzzle_velocity
@@ -270,7 +274,11 @@ def record(
         else profile.rifle.muzzle_velocity
     )
     names, matrix = _joined(old, keep, covariance)
+    string_sd = muzzle_velocity_sd
+    if string_sd is None and "mv" in keep and old is not None:
+        string_sd = old.muzzle_velocity_sd
     return Truing(
+        muzzle_velocity_sd=string_sd,
         covariance_parameters=names,
         covariance=matrix,
         muzzle_velocity=mv,
