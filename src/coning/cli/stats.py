@@ -313,12 +313,15 @@ def register(app, profile_app) -> None:
         )
         if wind_zones_correlated:
             unc = dataclasses.replace(unc, correlated=True)
-        mv_source = "--mv-sd" if mv_sd else "none"
+        mv_source, mv_line = ("--mv-sd" if mv_sd else "none"), ""
         string_sd = prof.truing.muzzle_velocity_sd if prof.truing is not None else None
         if mv_sd is None and string_sd is not None:  # ``coning chrono import --write``'s string SD
             from .wez import M_STRING_SD
 
             unc, mv_source = dataclasses.replace(unc, muzzle_velocity=string_sd), M_STRING_SD
+            mv_line = (
+                f"MV SD {out('velocity', string_sd):.3g} {out.unit('velocity')}: {M_STRING_SD} (--mv-sd overrides)"
+            )
         try:
             M.check(distance, shots, unc, tgt, prof)
         except InputError as exc:  # about one quantity (its key): the message with the quantity's flag
@@ -330,7 +333,9 @@ def register(app, profile_app) -> None:
             result = M.simulate(problem, shots, seed_used, sources=sources, progress=bar)
         finally:
             bar.close()
-        tab, doc = montecarlo_view.view(result, prof, out, raw_target=target, mv_sd_source=mv_source)
+        tab, doc = montecarlo_view.view(
+            result, prof, out, raw_target=target, mv_sd_source=mv_source, mv_sd_line=mv_line
+        )
         if not problem.active():
             note(f"coning: warning: {montecarlo_view.NO_SOURCES}")
         emit([tab], fmt, doc, columns)

@@ -58,9 +58,10 @@ NO_SOURCES = (
 )
 
 
-def view(result, prof, out, raw_target: str = "", mv_sd_source: str = ""):
+def view(result, prof, out, raw_target: str = "", mv_sd_source: str = "none", mv_sd_line: str = ""):
     """The run as a ``render.Tabular`` (one row per source, the combined run first) and a JSON document.
-    ``mv_sd_source``: where the MV SD came from ("--mv-sd", "chronograph string SD from [truing]", "none").
+    ``mv_sd_source``: where the MV SD came from (the flag, "chronograph string SD from [truing]", "none"), in
+    the JSON; ``mv_sd_line``: the line saying so under the title (the CLI words it), if any.
 
     Holds, means, SDs and spreads are angles in the dial unit (the profile's, ``views.dial_unit``) first,
     as the shooter holds them, and lengths at the target beside them."""
@@ -158,11 +159,8 @@ def view(result, prof, out, raw_target: str = "", mv_sd_source: str = ""):
         "distance are added",
     ]
     wind_line = wind_error_text(p, out)
-    if unc.muzzle_velocity > 0 and mv_sd_source not in ("", "--mv-sd"):
-        sub.append(
-            f"MV SD {out('velocity', unc.muzzle_velocity):.3g} {out.unit('velocity')}: {mv_sd_source} "
-            "(--mv-sd overrides)"
-        )
+    if mv_sd_line:
+        sub.append(mv_sd_line)
     if p.spread("wind") > 0:
         sub.append(wind_line)
     if p.winds > 1:
@@ -223,7 +221,7 @@ def view(result, prof, out, raw_target: str = "", mv_sd_source: str = ""):
         target_doc[out.key("drop", "height")] = clean(out("drop", tgt.height), 4)
     unc_doc = {
         out.key("velocity", "mv_sd"): clean(out("velocity", unc.muzzle_velocity), 4),
-        "mv_sd_source": mv_sd_source or ("--mv-sd" if unc.muzzle_velocity else "none"),
+        "mv_sd_source": mv_sd_source,
         "bc_sd_pct": clean(unc.bc * 100, 4),
         out.key("wind", "wind_sd"): clean(out("wind", unc.wind_speed), 4),
         "wind_dir_sd_deg": clean(math.degrees(unc.wind_direction), 4),
