@@ -231,9 +231,11 @@ def _chrono_imported(coning, tmp_path) -> Path:
     return ref
 
 
-def test_chrono_import_stores_the_strings_sd_in_truing(coning, tmp_path):
+def test_chrono_import_stores_the_strings_sd_in_truing(coning, coning_json, tmp_path):
     ref = _chrono_imported(coning, tmp_path)
     assert 'muzzle_velocity_sd = "9.183 ft/s"' in ref.read_text(encoding="utf-8")
+    shown = coning_json("profile", "show", ref)["values"]["truing.muzzle_velocity_sd"]
+    assert shown["value"] == pytest.approx(STRING_SD_FPS, abs=0.006) and shown["unit"] == "ft/s"
     t = P.load(str(ref)).truing
     assert t.muzzle_velocity_sd / 0.3048 == pytest.approx(STRING_SD_FPS, abs=0.006)
     # the covariance holds the standard error of the mean, SD / sqrt(5): not the shot-to-shot SD

@@ -295,6 +295,14 @@ def show(prof, view, flags: dict[str, str]):
             )
         elif tr.mv_overridden:
             add("truing.muzzle_velocity", "-", "", f"not applied: {tr.mv_overridden} given")
+        if tr.muzzle_velocity_sd is not None:
+            qty(
+                "truing.muzzle_velocity_sd",
+                tr.muzzle_velocity_sd,
+                view.unit("velocity"),
+                "velocity",
+                source=f"{where}: the chronograph string's SD, the MV SD of wez and montecarlo",
+            )
         if tr.drag_scale:
             add("truing.drag_scale", _knots_text(tr.drag_scale), "", f"{where}: multiplies CD")
         if tr.sight_scale != 1.0:
