@@ -259,3 +259,14 @@ def test_the_truing_writers_read_a_deep_profile_bounded(coning, tmp_path):
     for args in (["chrono", "import", chrono, "--write", deep], ["true", "clear", deep]):
         _one_line_refusal(coning(*args), "deep.toml", "nested too deeply")
     assert deep.read_text(encoding="utf-8").startswith("a = [[")
+
+
+def test_an_a7p_import_too_large_a_device_or_a_folder_is_refused_unread(coning, tmp_path):
+    big = tmp_path / "big.a7p"
+    big.write_bytes(b"\x0a" * (2 << 20))
+    (tmp_path / "folder.a7p").mkdir()
+    out = tmp_path / "x.toml"
+    cases = ((big, "too large"), ("/dev/zero", "not a regular file"), (tmp_path / "folder.a7p", "is a directory"))
+    for path, says in cases:
+        _one_line_refusal(coning("profile", "import", path, "--out", out), says)
+    assert not out.exists()

@@ -58,7 +58,12 @@ def register(app, profile_app) -> None:
         if out or files.is_folder(dest.parent):
             files.check_writable(dest, force=force, what=what)
         try:
-            raw = file.read_bytes()
+            if file.exists() and not file.is_file() and not file.is_dir():
+                raise InputError(f"{file}: not a regular file (a pipe or a device); give an a7p file")
+            with open(file, "rb") as fh:  # an a7p profile is a few kB: a larger file is no a7p file
+                raw = fh.read(P.MAX_FILE_BYTES + 1)
+            if len(raw) > P.MAX_FILE_BYTES:
+                raise InputError(P.too_large(str(file), file.stat().st_size, "an a7p file"))
         except FileNotFoundError:
             raise InputError(f"{file}: no such file") from None
         except IsADirectoryError:
