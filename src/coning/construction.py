@@ -20,12 +20,14 @@ Pure functions of SI floats (docs/estimation.md).
 from __future__ import annotations
 
 import math
-
-import numpy as np
+from typing import TYPE_CHECKING
 
 from .errors import InputError
 from .model import Geometry, Inertia
 from .records import dataclass
+
+if TYPE_CHECKING:  # numpy is imported by the shape's sums only: a profile naming its construction, or a
+    import numpy as np  # table's default spin drift, does not pay for it (docs/performance.md)
 
 GR_PER_IN3 = 0.06479891e-3 / (0.0254**3)  # kg/m^3 of 1 gr/in^3
 
@@ -230,6 +232,8 @@ def _nose_circle(ln: float, rtr: float, rm: float) -> tuple[float, float, float]
 
 def radius_profile(g: Geometry, length_cal: float, n: int = N_SLICES) -> tuple[np.ndarray, np.ndarray]:
     """(x, r) in calibers from the tip: ogive arc, bearing cylinder, conical boat-tail."""
+    import numpy as np
+
     x = (np.arange(n) + 0.5) * (length_cal / n)
     rm = g.meplat_diameter / 2.0
     a, b, big_r = _nose_circle(g.ogive_length, g.rtr, rm)
@@ -241,6 +245,8 @@ def radius_profile(g: Geometry, length_cal: float, n: int = N_SLICES) -> tuple[n
 
 
 def _slices(g: Geometry, length_cal: float, tip: tuple[float, float]):
+    import numpy as np
+
     x, r = radius_profile(g, length_cal)
     dx = length_cal / x.size
     # the share of each slice behind the tip's end, so that the mass is continuous in the ogive length
@@ -250,6 +256,8 @@ def _slices(g: Geometry, length_cal: float, tip: tuple[float, float]):
 
 def volume_cal3(g: Geometry, length_cal: float, tip: tuple[float, float] = (0.0, 1.0)) -> float:
     """The shape's volume in calibers cubed, the tip (fraction of the ogive, relative density) weighted."""
+    import numpy as np
+
     x, _, area = _slices(g, length_cal, tip)
     return float(np.sum(area) * (length_cal / x.size))
 
@@ -260,6 +268,8 @@ def mass_properties(
     """(Ix, Iy about the centre of gravity) of the shape at the density that gives ``mass`` (``tip``: the
     hollow or polymer tip's share of the ogive and relative density), and the centre of gravity from the nose
     (calibers): the thin-disc sums of the module docstring."""
+    import numpy as np
+
     x, r, area = _slices(g, length_cal, tip)
     dx = length_cal / x.size
     vol = float(np.sum(area) * dx)
