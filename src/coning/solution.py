@@ -249,6 +249,11 @@ def dynamic_along(profile: Profile, ranges) -> tuple[DynamicRow, ...] | None:
     rows and a 25 yd grid between them). None when the aerodynamics lack the pitch damping or the Magnus
     moment (CMq+CMα̇, CMpα) that linear theory needs, or the bullet is gyroscopically unstable somewhere."""
     wanted = {float(r) for r in ranges} | {0.0}  # the muzzle always: where an unstable flight starts
+    # Remembered by the whole load and the ranges (``memo``): a table run again on a load needs no dense flight.
+    return _memo.remember("dynamic", f"{profile!r} {sorted(wanted)!r}", lambda: _dynamic_along(profile, wanted))
+
+
+def _dynamic_along(profile: Profile, wanted: set) -> tuple[DynamicRow, ...] | None:
     last = max(wanted)
     grid = {k * GROWTH_STEP for k in range(int(last / GROWTH_STEP) + 1)}
     try:

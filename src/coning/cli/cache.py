@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import os
 import sys
+from dataclasses import fields
 from pathlib import Path
 
 from .. import __version__
@@ -74,12 +75,19 @@ def _mpm_flight(v):
     return MpmFlight(elevation=v["elevation"], rows=tuple(MpmRow(*r) for r in v["rows"]))
 
 
+def _dynamic(rows):
+    from ..solution import DynamicRow
+
+    return tuple(DynamicRow(*r) for r in rows)
+
+
 ENCODE = {
     "toml": lambda doc: doc,  # a decoded profile: JSON holds what TOML does but dates (those are not cached)
     "zero": lambda x: float(x),
     "transonic": lambda row: list(row),
     "scf-fit-rows": lambda rows: [list(r) for r in rows],
     "mpm-fit": lambda f: {"elevation": f.elevation, "rows": [list(r) for r in f.rows]},
+    "dynamic": lambda rows: [[getattr(r, f.name) for f in fields(r)] for r in rows],
 }
 DECODE = {
     "toml": lambda doc: doc if isinstance(doc, dict) else None,
@@ -87,6 +95,7 @@ DECODE = {
     "transonic": _row,
     "scf-fit-rows": lambda rows: tuple(_row(r) for r in rows),
     "mpm-fit": _mpm_flight,
+    "dynamic": _dynamic,
 }
 
 
