@@ -15,7 +15,6 @@ from . import drift as _drift
 from . import gravity as _gravity
 from . import jump as _jump
 from . import memo as _memo
-from . import mpm as _mpm
 from . import stability as _stab
 from . import trajectory as _traj
 from .atmosphere import density, speed_of_sound
@@ -576,6 +575,8 @@ def drift(
     mpm_at, ratios, scf_fit = {}, [], None
     key_mdl = repr(mdl)
     if fly_mpm:
+        from . import mpm as _mpm  # here: a jump, or a drift without the MPM, does not import it
+
         fit_rows = _memo.remember(
             "scf-fit-rows", f"{key_sh} {elevation!r} {flown[-1]!r}", lambda: _scf_fit_rows(sh, elevation, flown[-1])
         )

@@ -27,9 +27,16 @@ from .common import (
 )
 from .hunting import ComeUpsOpt, MinEnergyOpt, MinVelocityOpt, TargetAngleOpt, TargetHeightOpt, TargetSpeedOpt
 from .hunting import options as hunting_options
-from .truing import TruingUncertaintyOpt
 
 VIEW_DRIFT_ORDER = ("mpm", "scf", "paper", "litz")  # coning drift's columns: the physical one first
+# here, not in cli/truing: a table does not import the truing commands (docs/performance.md)
+TruingUncertaintyOpt = Annotated[
+    bool,
+    typer.Option(
+        "--truing-uncertainty",
+        help="Show ± beside each elevation: the come-up's SD the profile's [truing] leaves (from its covariance).",
+    ),
+]
 VerboseOpt = Annotated[
     bool, typer.Option("--verbose", "-v", help="Add the intermediates and what each method is to the answer.")
 ]

@@ -28,9 +28,9 @@ from .common import (
     progress,
     with_shot_options,
 )
+from .core import TruingUncertaintyOpt
 from .hunting import ComeUpsOpt, MinEnergyOpt, MinVelocityOpt, TargetAngleOpt, TargetSpeedOpt, no_wind_only
 from .hunting import options as hunting_options
-from .truing import TruingUncertaintyOpt
 
 # --- card -------------------------------------------------------------------------------------
 

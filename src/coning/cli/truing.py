@@ -84,13 +84,6 @@ SmoothnessOpt = Annotated[
         show_default=False,
     ),
 ]
-TruingUncertaintyOpt = Annotated[
-    bool,
-    typer.Option(
-        "--truing-uncertainty",
-        help="Show ± beside each elevation: the come-up's SD the profile's [truing] leaves (from its covariance).",
-    ),
-]
 ChronoAtOpt = Annotated[
     Optional[str],
     typer.Option("--chrono-at", help="The chronograph's distance from the muzzle, e.g. 15ft.", show_default=False),
