@@ -273,29 +273,47 @@ REPEATABLE = ("quiet", "help")  # flags that say the same thing however often th
 def _once_everywhere(group) -> None:
     """A single-valued option given twice is a usage error naming it (click would let the last one win
     silently: ``--range 100 --range 300``, ``--jump --no-jump``); options declared ``multiple`` (``--at``,
-    ``--set``, ``--wind-zone``) repeat as documented."""
+    ``--set``, ``--wind-zone``) repeat as documented. Every command's option parser is built once and
+    reused (``coning batch`` parses many command lines)."""
+    if not getattr(group, "_once", False):
+        group.make_parser = _reused_parser(group.make_parser, None)
+        group._once = True
     for sub in getattr(group, "commands", {}).values():
         if getattr(sub, "commands", None):
             _once_everywhere(sub)
         elif not getattr(sub, "_once", False):
-            sub.parse_args = _checked_parse(sub, sub.parse_args)
+            sub.make_parser = _reused_parser(sub.make_parser, _refuse_repeats)
             sub._once = True
 
 
-def _checked_parse(cmd, parse_args):
-    def checked(ctx, args):
-        if not ctx.resilient_parsing:
-            _refuse_repeats(cmd, ctx, args)
-        return parse_args(ctx, args)
+def _reused_parser(make_parser, check):
+    """``make_parser`` built once per parsing setting and pointed at each new context (the parser keeps no
+    state between parses: each parse has its own). ``check(ctx, order)`` runs on the options in the order
+    given, after the parse and before any value is converted, as the first thing the command sees."""
+    parsers: dict = {}
 
-    return checked
+    def make(ctx):
+        key = (ctx.allow_interspersed_args, ctx.ignore_unknown_options, ctx.token_normalize_func)
+        parser = parsers.get(key)
+        if parser is None:
+            parser = parsers[key] = make_parser(ctx)
+            if check is not None:
+                parse = parser.parse_args
+
+                def parse_checked(args):
+                    opts, rest, order = parse(args=args)
+                    if not parser.ctx.resilient_parsing:
+                        check(parser.ctx, order)
+                    return opts, rest, order
+
+                parser.parse_args = parse_checked
+        parser.ctx = ctx
+        return parser
+
+    return make
 
 
-def _refuse_repeats(cmd, ctx, args: list[str]) -> None:
-    try:  # the parser alone, as the command parses (no callback runs): the order lists each occurrence
-        _, _, order = cmd.make_parser(ctx).parse_args(args=list(args))
-    except Exception:  # a usage error: the real parse reports it  # noqa: BLE001
-        return
+def _refuse_repeats(ctx, order) -> None:
     seen: set[str] = set()
     for param in order:
         if (
