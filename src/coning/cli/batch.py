@@ -18,7 +18,7 @@ from typing import Annotated, Any
 import typer
 
 from ..errors import IOFailure
-from .common import command_words, quiet, takes_json
+from .common import DOCUMENTS, command_words, quiet, takes_json
 
 BAD_REQUEST = "bad_request"
 UNSUPPORTED = "unsupported"
@@ -261,7 +261,10 @@ def run(args: list[str], rid: Any = None) -> tuple[dict, int, str]:
     out, err = io.StringIO(), io.StringIO()
     context = contextvars.copy_context()  # the request's session stays in it
 
+    documents: list = []
+
     def invoke() -> int:
+        DOCUMENTS.set(documents)
         with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
             try:
                 return main(forced)
@@ -283,10 +286,15 @@ def run(args: list[str], rid: Any = None) -> tuple[dict, int, str]:
             return _error(rid, code, message, exit_code), exit_code, ""
         message = err.getvalue().strip().splitlines()
         return _error(rid, "failed", message[-1] if message else f"exit status {exit_code}", exit_code), exit_code, ""
-    try:
-        doc = json.loads(out.getvalue())
-    except ValueError:
-        doc = None
+    if documents and not out.getvalue():  # the document emit made, as printing and reading it back gives
+        doc = documents[0]
+    else:
+        from ..output.render import to_json
+
+        try:
+            doc = json.loads("".join(to_json(d) for d in documents) + out.getvalue())
+        except ValueError:
+            doc = None
     if not isinstance(doc, dict):
         return _error(rid, NO_DOCUMENT, "the command printed no JSON document", 2), 2, err.getvalue()
     return {"id": rid, **doc}, 0, err.getvalue()

@@ -447,9 +447,20 @@ def emit(tabs, fmt, doc, columns: Optional[str] = None):
             doc = {**(doc if doc is not None else {"rows": render.json_rows(tabs[0])}), "estimates": est}
     if fmt == "json":
         doc = document(doc if doc is not None else {"rows": render.json_rows(tabs[0])})
+    sink = DOCUMENTS.get(None)
+    if fmt == "json" and sink is not None and not sink:  # ``coning batch``: the document itself, not its text
+        value = render.json_value(doc)
+        if render.plain_json(value):
+            sink.append(value)
+            return
     text = render.emit(tabs, fmt, doc, columns=columns, quiet=quiet(), hints=COLUMN_HINTS)
     if text is not None:
         sys.stdout.write(text)
+
+
+# Set by ``coning batch`` around a request: the JSON document ``emit`` would print is put in this list
+# instead (the batch answers with it; printing it and reading it back would give the same values).
+DOCUMENTS: contextvars.ContextVar[list | None] = contextvars.ContextVar("coning_documents", default=None)
 
 
 def document(doc: dict) -> dict:

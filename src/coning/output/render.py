@@ -128,7 +128,26 @@ def _positive_zeros(obj: Any) -> Any:
 def to_json(doc: dict) -> str:
     import json
 
-    return json.dumps(_positive_zeros(check_finite(doc)), indent=2, ensure_ascii=False, allow_nan=False) + "\n"
+    return json.dumps(json_value(doc), indent=2, ensure_ascii=False, allow_nan=False) + "\n"
+
+
+def json_value(doc: dict) -> Any:
+    """The document as ``to_json`` writes it, as Python values (finite, no negative zero, lists)."""
+    return _positive_zeros(check_finite(doc))
+
+
+_PLAIN = (str, int, float, bool, type(None))
+
+
+def plain_json(obj: Any) -> bool:
+    """Whether ``json.loads(json.dumps(obj))`` gives ``obj`` back (text keys, JSON's own types only)."""
+    if type(obj) in _PLAIN:
+        return True
+    if type(obj) is dict:
+        return all(type(k) is str and plain_json(v) for k, v in obj.items())
+    if type(obj) is list:
+        return all(plain_json(v) for v in obj)
+    return False
 
 
 def json_rows(tab: Tabular) -> list[dict[str, Any]]:
