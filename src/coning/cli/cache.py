@@ -3,7 +3,8 @@
 A table's spin drift flies the modified point mass to fit the ScF, and the point mass to its zero, to Mach
 1.2 and to the ScF's fit ranges; and every run decodes its profile's TOML. These depend on the load alone
 (not on the ranges or the wind asked for: what does is remembered in the process only, so the directory
-holds a few files per load). Each is kept in a small JSON file in the user's cache directory (``$CONING_CACHE_DIR``, else ``$XDG_CACHE_HOME/coning``, else
+holds a few files per load), but for a table's dynamic stability rows, keyed by the ranges too (one small
+file per set of ranges, and a table run again flies no dense flight). Each is kept in a small JSON file in the user's cache directory (``$CONING_CACHE_DIR``, else ``$XDG_CACHE_HOME/coning``, else
 ``~/.cache/coning``), named by a hash of the coning version, the state of its source files and the whole
 key (every input of the flight, ``memo``): a new profile, another coning or edited code finds no file.
 
