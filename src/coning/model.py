@@ -185,6 +185,7 @@ class TableSpec:
 
 # The correction methods a table can apply (docs/corrections.md says which to trust).
 JUMP_METHODS = ("mccoy", "coning", "firing-point", "mccoy-adjusted", "litz")
+DEFAULT_JUMP_METHOD = "mccoy"  # McCoy MEB Eq 12.98 with CLα: what the 6-DoF measures (docs/corrections.md)
 DRIFT_METHODS = ("scf", "mpm", "paper", "litz")
 DRIFT_METHOD_ALIASES = {"coning": "paper"}  # the paper's Eqs 66-69 as written, the name before issue 12
 SCF_SOURCES = ("mpm", "firing-point")  # or a number: a measured ScF

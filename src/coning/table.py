@@ -24,11 +24,10 @@ from . import jump as _jump
 from . import solution as _sol
 from . import trajectory as _traj
 from .errors import AeroInputError, InputError, SolverError
-from .model import Profile
+from .model import DEFAULT_JUMP_METHOD, Profile  # noqa: F401 (re-exported)
 from .notes import Note, note
 from .records import dataclass
 
-DEFAULT_JUMP_METHOD = "mccoy"  # McCoy MEB Eq 12.98 with CLα: what the 6-DoF measures (docs/corrections.md)
 DEFAULT_DRIFT_METHOD = "scf"  # paper Eq 47 ...
 DEFAULT_SCF = "mpm"  # ... with the ScF fitted to the modified point mass (MEB ch. 9)
 

@@ -197,7 +197,7 @@ def register(app, profile_app) -> None:
         Example: coning jump --wind 10
         """
         from .. import solution
-        from .. import table as T
+        from ..model import DEFAULT_JUMP_METHOD
         from ..output import views
 
         check_methods(jump_method, None)
@@ -220,7 +220,7 @@ def register(app, profile_app) -> None:
         ranges = parse_ranges(range_, out.system, default)
         st = solution.stability(prof, sg=sg)[0]
         results = [solution.jump(prof, speed, d, sg=sg, stab=st) for d in directions]
-        method = jump_method or prof.methods.jump_method or T.DEFAULT_JUMP_METHOD  # as table.corrections chooses
+        method = jump_method or prof.methods.jump_method or DEFAULT_JUMP_METHOD  # as table.corrections chooses
         tabs, doc = views.jump(results, ranges, prof, out, method=method, verbose=verbose)
         emit(tabs, fmt, doc, columns)
 
