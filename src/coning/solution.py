@@ -15,7 +15,6 @@ from . import drift as _drift
 from . import gravity as _gravity
 from . import jump as _jump
 from . import memo as _memo
-from . import mpm as _mpm
 from . import stability as _stab
 from . import trajectory as _traj
 from .atmosphere import density, speed_of_sound
@@ -249,6 +248,11 @@ def dynamic_along(profile: Profile, ranges) -> tuple[DynamicRow, ...] | None:
     rows and a 25 yd grid between them). None when the aerodynamics lack the pitch damping or the Magnus
     moment (CMq+CMα̇, CMpα) that linear theory needs, or the bullet is gyroscopically unstable somewhere."""
     wanted = {float(r) for r in ranges} | {0.0}  # the muzzle always: where an unstable flight starts
+    # Remembered by the whole load and the ranges (``memo``): a table run again on a load needs no dense flight.
+    return _memo.remember("dynamic", f"{profile!r} {sorted(wanted)!r}", lambda: _dynamic_along(profile, wanted))
+
+
+def _dynamic_along(profile: Profile, wanted: set) -> tuple[DynamicRow, ...] | None:
     last = max(wanted)
     grid = {k * GROWTH_STEP for k in range(int(last / GROWTH_STEP) + 1)}
     try:
@@ -571,6 +575,8 @@ def drift(
     mpm_at, ratios, scf_fit = {}, [], None
     key_mdl = repr(mdl)
     if fly_mpm:
+        from . import mpm as _mpm  # here: a jump, or a drift without the MPM, does not import it
+
         fit_rows = _memo.remember(
             "scf-fit-rows", f"{key_sh} {elevation!r} {flown[-1]!r}", lambda: _scf_fit_rows(sh, elevation, flown[-1])
         )

@@ -3,7 +3,8 @@
 A table's spin drift flies the modified point mass to fit the ScF, and the point mass to its zero, to Mach
 1.2 and to the ScF's fit ranges; and every run decodes its profile's TOML. These depend on the load alone
 (not on the ranges or the wind asked for: what does is remembered in the process only, so the directory
-holds a few files per load). Each is kept in a small JSON file in the user's cache directory (``$CONING_CACHE_DIR``, else ``$XDG_CACHE_HOME/coning``, else
+holds a few files per load), but for a table's dynamic stability rows, keyed by the ranges too (one small
+file per set of ranges, and a table run again flies no dense flight). Each is kept in a small JSON file in the user's cache directory (``$CONING_CACHE_DIR``, else ``$XDG_CACHE_HOME/coning``, else
 ``~/.cache/coning``), named by a hash of the coning version, the state of its source files and the whole
 key (every input of the flight, ``memo``): a new profile, another coning or edited code finds no file.
 
@@ -17,6 +18,7 @@ from __future__ import annotations
 
 import os
 import sys
+from dataclasses import fields
 from pathlib import Path
 
 from .. import __version__
@@ -74,12 +76,19 @@ def _mpm_flight(v):
     return MpmFlight(elevation=v["elevation"], rows=tuple(MpmRow(*r) for r in v["rows"]))
 
 
+def _dynamic(rows):
+    from ..solution import DynamicRow
+
+    return tuple(DynamicRow(*r) for r in rows)
+
+
 ENCODE = {
     "toml": lambda doc: doc,  # a decoded profile: JSON holds what TOML does but dates (those are not cached)
     "zero": lambda x: float(x),
     "transonic": lambda row: list(row),
     "scf-fit-rows": lambda rows: [list(r) for r in rows],
     "mpm-fit": lambda f: {"elevation": f.elevation, "rows": [list(r) for r in f.rows]},
+    "dynamic": lambda rows: [[getattr(r, f.name) for f in fields(r)] for r in rows],
 }
 DECODE = {
     "toml": lambda doc: doc if isinstance(doc, dict) else None,
@@ -87,6 +96,7 @@ DECODE = {
     "transonic": _row,
     "scf-fit-rows": lambda rows: tuple(_row(r) for r in rows),
     "mpm-fit": _mpm_flight,
+    "dynamic": _dynamic,
 }
 
 

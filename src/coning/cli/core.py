@@ -27,9 +27,16 @@ from .common import (
 )
 from .hunting import ComeUpsOpt, MinEnergyOpt, MinVelocityOpt, TargetAngleOpt, TargetHeightOpt, TargetSpeedOpt
 from .hunting import options as hunting_options
-from .truing import TruingUncertaintyOpt
 
 VIEW_DRIFT_ORDER = ("mpm", "scf", "paper", "litz")  # coning drift's columns: the physical one first
+# here, not in cli/truing: a table does not import the truing commands (docs/performance.md)
+TruingUncertaintyOpt = Annotated[
+    bool,
+    typer.Option(
+        "--truing-uncertainty",
+        help="Show ± beside each elevation: the come-up's SD the profile's [truing] leaves (from its covariance).",
+    ),
+]
 VerboseOpt = Annotated[
     bool, typer.Option("--verbose", "-v", help="Add the intermediates and what each method is to the answer.")
 ]
@@ -190,7 +197,7 @@ def register(app, profile_app) -> None:
         Example: coning jump --wind 10
         """
         from .. import solution
-        from .. import table as T
+        from ..model import DEFAULT_JUMP_METHOD
         from ..output import views
 
         check_methods(jump_method, None)
@@ -213,7 +220,7 @@ def register(app, profile_app) -> None:
         ranges = parse_ranges(range_, out.system, default)
         st = solution.stability(prof, sg=sg)[0]
         results = [solution.jump(prof, speed, d, sg=sg, stab=st) for d in directions]
-        method = jump_method or prof.methods.jump_method or T.DEFAULT_JUMP_METHOD  # as table.corrections chooses
+        method = jump_method or prof.methods.jump_method or DEFAULT_JUMP_METHOD  # as table.corrections chooses
         tabs, doc = views.jump(results, ranges, prof, out, method=method, verbose=verbose)
         emit(tabs, fmt, doc, columns)
 
