@@ -83,6 +83,9 @@ class RangeTable:
     # Dynamic stability along the calm flight at each row (solution.dynamic_along), when linear theory has
     # the coefficients it needs (CMq+CMα̇ and CMpα); () otherwise.
     dynamic: tuple = ()
+    # What the estimate of an estimated bullet puts on Sg, spin drift and jump (estimation.uncertainty), or
+    # None when nothing the corrections use is estimated (docs/estimation.md).
+    estimate_uncertainty: dict | None = None
 
 
 def dial_angles(range_: float, drop: float, windage: float) -> tuple[float, float]:
@@ -357,8 +360,11 @@ def build(
             dyn = _sol.dynamic_along(profile, ranges) or ()
         except SolverError:
             dyn = ()
+    from .estimation import uncertainty as estimate_uncertainty
+
     return RangeTable(
         dynamic=dyn,
+        estimate_uncertainty=estimate_uncertainty(profile),
         profile=profile,
         elevation=elevation,
         rows=tuple(rows),

@@ -437,13 +437,15 @@ def emit(tabs, fmt, doc, columns: Optional[str] = None):
         raise UsageProblem(f"--columns: {exc}") from None
     prof = session().profile
     if prof is not None and tabs:  # what is estimated, in every result's footer and document (issue 20)
+        from ..estimation import uncertainty
         from ..output import views
 
         out = output_units(session().system)
-        for line in views.estimate_notes(prof, out):
+        unc = uncertainty(prof)
+        for line in views.estimate_notes(prof, out, unc):
             if line not in tabs[-1].footer:
                 tabs[-1].footer.append(line)
-        est = views.estimate_doc(prof, out) if fmt == "json" else None
+        est = views.estimate_doc(prof, out, unc) if fmt == "json" else None
         if est is not None:
             doc = {**(doc if doc is not None else {"rows": render.json_rows(tabs[0])}), "estimates": est}
     if fmt == "json":

@@ -307,7 +307,9 @@ def layout(
         notes.append(trued[0].upper() + trued[1:] + ".")
     from .views import estimate_notes
 
-    notes += [f"{line[0].upper()}{line[1:]}." for line in estimate_notes(p, out)]  # docs/estimation.md
+    notes += [
+        f"{line[0].upper()}{line[1:]}." for line in estimate_notes(p, out, base.estimate_uncertainty)
+    ]  # docs/estimation.md
     notes.append(
         f"coning {__version__}: the numbers of `coning table` for the same inputs ({H.hint(out, 'card_winds')})."
     )

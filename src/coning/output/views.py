@@ -397,9 +397,7 @@ def range_table(rt, out: Out) -> tuple[Tabular, dict]:
         f"{out('small', rf.twist):.2f} {out.unit('small')} {'RH' if rf.twist_sign > 0 else 'LH'}",
         conditions_text(p, out),
     ]
-    from ..estimation import uncertainty
-
-    unc = uncertainty(p) or {}  # the estimated bullet's (docs/estimation.md)
+    unc = rt.estimate_uncertainty or {}  # the estimated bullet's (docs/estimation.md)
     foot = [
         _correction_text(rt.jump, out, "vertical", unc.get("jump_sd")),
         _correction_text(rt.spin_drift, out, "horizontal", unc.get("spin_drift_sd")),
@@ -488,16 +486,14 @@ def drag_notes(profile, low: float | None = None) -> list[str]:
 RIFLE_DEFAULT_KEYS = ("rifle.twist_direction", "rifle.sight_height", "rifle.zero_range")
 
 
-def estimate_notes(profile, out: Out) -> list[str]:
+def estimate_notes(profile, out: Out, unc: dict | None) -> list[str]:
     """The footer lines of a result on a bullet estimated from its construction (docs/estimation.md): what is
-    estimated and the uncertainty it puts on Sg, spin drift and jump; and the rifle keys taken by default."""
-    from .. import estimation
-
+    estimated and the uncertainty it puts on Sg, spin drift and jump (``unc``, estimation.uncertainty's); and
+    the rifle keys taken by default."""
     b, lines = profile.bullet, []
     what = [k for k in ("length", "geometry", "inertia") if b.estimated(k)]
     if what:
         names = {"length": "length", "geometry": "shape (CLα, CDα²)", "inertia": "Ix, Iy"}
-        unc = estimation.uncertainty(profile)
         why = b.estimated("construction")
         text = f"estimated from construction ({b.construction}, {why}): " + ", ".join(
             names[k]
@@ -529,10 +525,9 @@ def estimate_notes(profile, out: Out) -> list[str]:
     return lines
 
 
-def estimate_doc(profile, out: Out) -> dict | None:
-    """The JSON ``estimates`` object of a result on an estimated bullet (docs/json.md), None when none."""
-    from .. import estimation
-
+def estimate_doc(profile, out: Out, unc: dict | None) -> dict | None:
+    """The JSON ``estimates`` object of a result on an estimated bullet (docs/json.md), None when none;
+    ``unc``: estimation.uncertainty's."""
     b = profile.bullet
     taken = [k for k in RIFLE_DEFAULT_KEYS if k in profile.defaults]
     sources = {f"bullet.{k}": why for k, why in b.estimates if k != "construction"}
@@ -543,7 +538,6 @@ def estimate_doc(profile, out: Out) -> dict | None:
         "construction_source": b.estimated("construction"),
         "sources": {**sources, **{k: "default (conventional value)" for k in taken}},
     }
-    unc = estimation.uncertainty(profile)
     if unc is not None:
         doc["uncertainty"] = {
             "sg": round(unc["sg"], 4),
