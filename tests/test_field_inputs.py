@@ -47,6 +47,22 @@ def test_density_altitude_is_the_equivalent_station_air():
     assert da80.field_inputs.density_altitude == pytest.approx(5000 * FOOT)
 
 
+@pytest.mark.parametrize("humidity", ["50 %", "100 %"])
+def test_a_moist_density_altitude_keeps_the_density_and_a_pressure_that_gives_it(humidity):
+    """With humidity the density is (p - 0.378 e)/(R T), not proportional to p: the station pressure must be
+    ρ R T + 0.378 e (the moist-air gas law, docs/physics.md §1), and the air's density ICAO's at 5000 ft."""
+    t, p = icao_at(5000 * FOOT)
+    rho = p / (R_AIR * t)
+    warm = 299.8166666666667  # 80 degF
+    prof = load(
+        setter(atmosphere__density_altitude="5000 ft", atmosphere__temperature="80 degF", atmosphere__humidity=humidity)
+    )
+    rh = float(humidity.split()[0]) / 100
+    assert A.density(prof.air) == pytest.approx(rho, rel=1e-9)
+    assert prof.air.pressure == pytest.approx(rho * R_AIR * warm + 0.378 * rh * A.saturation_vapour_pressure(warm))
+    assert A.density_altitude(prof.air) == pytest.approx(5000 * FOOT, abs=0.5)
+
+
 def test_altimeter_setting_is_taken_to_the_station():
     """An altimeter setting (QNH) at 5000 ft: the station pressure QNH (1 - L H/T0)^5.25588 the standard
     atmosphere implies, H geopotential."""

@@ -118,12 +118,13 @@ def from_density_altitude(
 ) -> Air:
     """Station air of the density altitude ``density_alt`` (m): the ICAO density there, at the station
     ``temperature`` (K; None = the ICAO temperature at the density altitude, so the air is ICAO's there) and
-    ``humidity``; the pressure is what gives that density (``density`` is linear in the pressure)."""
+    ``humidity``; the pressure is what gives that density. ``density`` is ρ = (p - 0.378 e)/(R T) with the
+    vapour pressure e = RH e_s(T), so p = ρ R T + 0.378 e (not proportional to ρ once the air is moist)."""
     std = icao(density_alt)
     t = std.temperature if temperature is None else temperature
     rho = std.pressure / (R_AIR * std.temperature)  # ICAO's density at the density altitude
-    moist = Air(temperature=t, pressure=1.0, humidity=humidity, altitude=altitude)
-    return Air(temperature=t, pressure=rho / density(moist), humidity=humidity, altitude=altitude)
+    vapour = humidity * saturation_vapour_pressure(t)
+    return Air(temperature=t, pressure=rho * R_AIR * t + 0.378 * vapour, humidity=humidity, altitude=altitude)
 
 
 def station_pressure(altimeter_setting: float, altitude: float) -> float:
