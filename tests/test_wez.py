@@ -276,3 +276,21 @@ def test_montecarlo_takes_the_chronograph_strings_sd_as_its_mv_sd(coning, coning
     assert "MV SD 9.18 ft/s: chronograph string SD from [truing] (--mv-sd overrides)" in text
     plain = coning_json("montecarlo", "6.5cm-140-eldm", "--range", "1000", "--shots", "200", "--seed", "7")
     assert plain["uncertainty"]["mv_sd_source"] == "none" and plain["uncertainty"]["mv_sd_fps"] == 0.0
+
+
+def test_a_fit_s_drag_sd_is_relative_to_its_own_parameter():
+    """The trued curve is s k(M) (truing.uncertainty.perturbed): a global-scale SD is relative to s, a knot's
+    to that knot's k, whatever the other factor is."""
+    from coning.model import Truing
+    from coning.wez import from_truing
+
+    s, k = 1.05, 1.10
+    curve = ((0.9, s * k), (1.2, s))
+    both = Truing(
+        drag_scale=curve,
+        covariance_parameters=("drag_scale", "drag_scale@0.90"),
+        covariance=((0.01**2, 0.0), (0.0, 0.02**2)),
+    )
+    assert from_truing(both, 0.9)["drag"] == pytest.approx(0.01 / s)
+    knot = Truing(drag_scale=curve, covariance_parameters=("drag_scale@0.90",), covariance=((0.02**2,),))
+    assert from_truing(knot, 0.9)["drag"] == pytest.approx(0.02 / k)

@@ -172,11 +172,16 @@ def from_truing(truing: Truing | None, mach: float) -> dict:
         if knots:
             j = min(knots, key=lambda mk: abs(mk[0] - mach))[1]
     if j is not None and cov[j, j] > 0:
-        scale = 1.0
+        # The relative drag SD: the trued curve is s k(M) with s the global scale (the factor at the top knot,
+        # where k = 1) and k(M) the curve's knots (truing.uncertainty.perturbed), so a global-scale SD is
+        # relative to s and a knot's SD to that knot's k.
+        divisor = 1.0
         if truing.drag_scale:
             ms, fs = zip(*truing.drag_scale)
-            scale = float(np.interp(mach, ms, fs))
-        out["drag"] = math.sqrt(cov[j, j]) / scale
+            top = float(fs[int(np.argmax(ms))])
+            name = names[j]
+            divisor = top if name == "drag_scale" else float(np.interp(float(name.split("@")[1]), ms, fs)) / top
+        out["drag"] = math.sqrt(cov[j, j]) / divisor
         out["drag_parameter"] = names[j]
         if "mv" in out:
             out["rho"] = float(np.clip(cov[i, j] / math.sqrt(cov[i, i] * cov[j, j]), -1.0, 1.0))
