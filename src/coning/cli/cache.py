@@ -46,16 +46,23 @@ def _hasher():
 
 
 def _code_state() -> str:
-    """coning's and Python's versions and the size and time of every top-level module (the physics, the
-    profile parser): edited code misses the cache."""
+    """coning's and Python's versions and the size and time of every file of the package (its modules, its
+    subpackages' and its data files: the physics, the profile parser, the bundled tables): edited code or data
+    misses the cache, whichever module a cached value comes to depend on."""
     here = Path(__file__).resolve().parent.parent
     parts = [__version__, str(FORMAT), sys.version.split()[0]]
+    folders = [(here, "")]
     try:
-        with os.scandir(here) as entries:
-            for e in sorted(entries, key=lambda e: e.name):
-                if e.name.endswith(".py"):
-                    st = e.stat()
-                    parts.append(f"{e.name}:{st.st_size}:{st.st_mtime_ns}")
+        while folders:
+            folder, prefix = folders.pop()
+            with os.scandir(folder) as entries:
+                for e in sorted(entries, key=lambda e: e.name):
+                    if e.is_dir(follow_symlinks=False):
+                        if e.name != "__pycache__":
+                            folders.append((Path(e.path), f"{prefix}{e.name}/"))
+                    elif not e.name.endswith((".pyc", ".pyo")):
+                        st = e.stat()
+                        parts.append(f"{prefix}{e.name}:{st.st_size}:{st.st_mtime_ns}")
     except OSError:
         parts.append("unknown")
     return "|".join(parts)
