@@ -264,3 +264,17 @@ def test_humidity_is_the_moist_gas_law_at_altitude():
     sea = A.Air(temperature=288.15, pressure=101325.0, humidity=0.5)
     mccoy = 1 - 0.00378 * 50 * A.saturation_vapour_pressure(288.15) / 101325.0
     assert A.density(sea) == pytest.approx(101325.0 / (R_AIR * 288.15) * mccoy, rel=1e-12)
+
+
+def test_a_band_edge_crossed_back_by_a_wind_change_is_flown_in_its_band():
+    """A tail wind that turns into a head wind lifts the airspeed back above an edge it had crossed: the
+    single shot flies each stretch in the band of its airspeed, as the batch solver (which reads the band at
+    every step) does; the stale band was 4.6 m/s and 1.7 cm off at 700 m."""
+    bands = ((0.0, 1.10), (420.0, 1.0), (521.0, 0.92))
+    zones = ((0.0, 20.0, math.radians(180), 0.0), (500.0, 20.0, 0.0, 0.0))  # from behind, then from ahead
+    sh = reference_shot(wind_speed=0.0, bc_bands=bands, wind_zones=zones)
+    e = T.zero_elevation(sh)
+    one = T.solve(sh, [700.0], e).rows[0]
+    rows = B.solve(B.shots(sh, n=2), [700.0], elevation=np.full(2, e))
+    assert abs(one.drop - float(np.asarray(rows.drop)[0, -1])) < 0.05 * INCH
+    assert abs(one.velocity - float(np.asarray(rows.velocity)[0, -1])) < 0.01

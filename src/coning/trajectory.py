@@ -547,6 +547,8 @@ def _height_at(model: _Model, shot: Shot, elevation: float, x_target: float) -> 
     m = seg.mach(x, s) if model.edges else 0.0
     edges = model.edges_below(m)
     for k in range(n):
+        if model.edges:  # the edges still ahead of the speed now (a wind can take it back above one)
+            edges = model.edges_below(m)
         if edges:
             x_next = x_target if k == n - 1 else x + h
             s, _, _, m, _ = _advance(seg, x, s, x_next, edges, m)
@@ -808,8 +810,11 @@ def _solve(shot: Shot, stops: list[float], elevation: float, dense: bool, events
         for x_next in nodes:
             s_prev, x_prev = s, x
             band = seg
+            if model.edges:  # the edges still ahead of the speed now: a wind zone can take it back above one
+                m_start = mach(x, s)
+                edges = model.edges_below(m_start)
             if edges:  # the Mach events below refine within the last sub-step, in its band
-                s, x_sub, s_sub, m_sub, band = _advance(seg, x, s, x_next, edges, mach(x, s))
+                s, x_sub, s_sub, m_sub, band = _advance(seg, x, s, x_next, edges, m_start)
             else:
                 s, x_sub = step(x, s, x_next - x), x
             x = x_next
@@ -864,6 +869,8 @@ def time_to_mach(shot: Shot, target: float, elevation: float | None = None, limi
         x_next = x + shot.step
         s_prev, x_prev = s, x
         band = seg
+        if model.edges:  # the edges still ahead of the speed now (a wind zone can take it back above one)
+            edges = model.edges_below(m_prev)
         if edges:
             s, x_prev, s_prev, m_prev, band = _advance(seg, x, s, x_next, edges, m_prev)
         else:
