@@ -174,3 +174,27 @@ def test_geometry_lift_slope_below_mach_1_2_against_mccoy():
     assert aero.lift_slope_estimate(g, v / 340.294) == pytest.approx(
         1.974 + 0.921 * math.sqrt((v / 340.294) ** 2 - 1) / aero.full_nose_length(g), rel=1e-12
     ), "unchanged above Mach 1.2"
+
+
+@pytest.mark.parametrize(
+    "change",
+    [
+        {"drag_scale": ((0.8, 1.1), (1.2, 1.1))},  # a trued drag scale
+        {"bc_bands": ((0.0, 1.08), (1800 * FOOT, 1.0))},  # Sierra-style bands
+        {"gravity": 9.7803253359},  # the equator's normal gravity (WGS-84)
+    ],
+)
+def test_the_mpm_flies_the_point_mass_s_drag_and_gravity(m118, change):
+    """The MPM's drop moves with the point mass's when the drag scale, the BC bands or the gravity change
+    (the ScF fit divides the one by the other): flown at the same elevation, the MPM's drop changes by the
+    point mass's change within a tenth of it (it ignored all three before: its drop did not move)."""
+    r = 1000 * YARD
+    sh = replace(solution.shot(m118, wind=False), **change)
+    e = trajectory.zero_elevation(sh)
+    pm = trajectory.solve(sh, [r], e).rows[0].drop
+    got = _fly(m118, [r], shot=sh, elevation=e).rows[0].drop
+    plain = solution.shot(m118, wind=False)
+    base = trajectory.solve(plain, [r], e).rows[0].drop
+    mpm_base = _fly(m118, [r], shot=plain, elevation=e).rows[0].drop
+    assert abs(pm - base) > 0.002 * abs(base)  # the change is visible in the point mass
+    assert abs((got - mpm_base) - (pm - base)) < 0.1 * abs(pm - base)

@@ -38,6 +38,7 @@ from . import drag as _drag
 from . import stability as _stab
 from . import trajectory as _traj
 from .aero import AeroModel
+from .atmosphere import speed_of_sound
 from .errors import RangeNotReached, TrajectoryError
 from .records import dataclass
 
@@ -112,10 +113,14 @@ def make_rates(shot: _traj.Shot, model: AeroModel, *, twist_sign: int, sg_scale:
     muzzle Sg, ``--sg``) by dividing CMα: α_R ∝ Sg."""
     b = model.bullet
     mass, d, area = b.mass, b.diameter, b.area
+    # The point mass's drag (trajectory._model): the BC bands and the trued drag scale modulate the table,
+    # with the band read at M a0, a0 the firing point's speed of sound (drag.modulated).
     cd_fn = _drag.interpolator(shot.drag_mach, shot.drag_cd)
+    if shot.bc_bands or shot.drag_scale:
+        cd_fn = _drag.modulated(cd_fn, speed_of_sound(shot.air), shot.bc_bands, shot.drag_scale)
     form = shot.form_factor
     sin_l, cos_l = math.sin(shot.look_angle), math.cos(shot.look_angle)
-    gravity = (-_traj.G * sin_l, -_traj.G * cos_l, 0.0)
+    gravity = (-shot.gravity * sin_l, -shot.gravity * cos_l, 0.0)  # the shot's g (by latitude when known)
     if wind:
         wx_h, wz = shot.wind_vector()
         wx, wy = wx_h * cos_l, -wx_h * sin_l

@@ -139,7 +139,8 @@ def environment_of(shot, *, wind: bool = True, zones=()) -> Environment:
     ranged = tuple(
         (float(x), los(replace(shot, wind_speed=speed, wind_from=direction))) for x, speed, direction in sorted(zones)
     )
-    return Environment(gravity=(-_traj.G * sin_l, -_traj.G * cos_l, 0.0), wind=muzzle, air=air, zones=ranged)
+    g = shot.gravity  # the shot's g (by latitude when known, trajectory.Shot.gravity)
+    return Environment(gravity=(-g * sin_l, -g * cos_l, 0.0), wind=muzzle, air=air, zones=ranged)
 
 
 # --- equations of motion ---------------------------------------------------------------------
