@@ -228,13 +228,6 @@ def _table_lines(table: AeroTable) -> dict:
     return lines
 
 
-def _measured(table: AeroTable | None, column: str, mach: float) -> float | None:
-    if table is None:
-        return None
-    line = _table_lines(table).get(column)
-    return line(mach) if line is not None else None
-
-
 def drag_cd0(bullet: Bullet, mach: float) -> float:
     """Zero-yaw drag from the drag model: ``i CD_G(M)`` or the custom table (docs/physics.md §2)."""
     return drag_cd0_line(bullet)(mach)

@@ -22,6 +22,7 @@ from __future__ import annotations
 import math
 from typing import TYPE_CHECKING
 
+from .constants import GRAIN, INCH
 from .errors import InputError
 from .model import Geometry, Inertia
 from .records import dataclass
@@ -29,7 +30,7 @@ from .records import dataclass
 if TYPE_CHECKING:  # numpy is imported by the shape's sums only: a profile naming its construction, or a
     import numpy as np  # table's default spin drift, does not pay for it (docs/performance.md)
 
-GR_PER_IN3 = 0.06479891e-3 / (0.0254**3)  # kg/m^3 of 1 gr/in^3
+GR_PER_IN3 = GRAIN / (INCH**3)  # kg/m^3 of 1 gr/in^3
 
 
 @dataclass(frozen=True)
@@ -324,7 +325,7 @@ def geometry_for(mass: float, diameter: float, length: float, t: Template, what:
     hi_n = min(OGIVE_LIMITS[1], length_cal - MIN_BEARING)
     if hi_n <= lo_n:
         raise InputError(
-            f"bullet.length: {length / 0.0254:.3f} in is {length_cal:.2f} calibers, too short for any "
+            f"bullet.length: {length / INCH:.3f} in is {length_cal:.2f} calibers, too short for any "
             f"{t.name} bullet (nose and bearing need at least {lo_n + MIN_BEARING:.1f} calibers)"
         )
 
@@ -332,12 +333,12 @@ def geometry_for(mass: float, diameter: float, length: float, t: Template, what:
         return volume_cal3(_template_geometry(t, ln, length_cal), length_cal, tip_of(t))
 
     v_short_nose, v_long_nose = vol(lo_n), vol(hi_n)
-    grains = mass / 0.06479891e-3
+    grains = mass / GRAIN
     if want > v_short_nose:  # too heavy for its length even with the bluntest nose
         need = mass / (v_short_nose * diameter**3)
         if need > t.density * DENSITY_LIMITS[1]:
             raise InputError(
-                f"bullet.length: a {diameter / 0.0254:.3f} in, {grains:.0f} gr {what} {length / 0.0254:.3f} in "
+                f"bullet.length: a {diameter / INCH:.3f} in, {grains:.0f} gr {what} {length / INCH:.3f} in "
                 f"long would need an average density of {need / 1000:.1f} g/cm3, beyond a {t.name} bullet's "
                 f"{t.density / 1000:.1f} (lead is 11.3): check bullet.length and bullet.weight"
             )
@@ -346,7 +347,7 @@ def geometry_for(mass: float, diameter: float, length: float, t: Template, what:
         need = mass / (v_long_nose * diameter**3)
         if need < t.density * DENSITY_LIMITS[0]:
             raise InputError(
-                f"bullet.length: a {diameter / 0.0254:.3f} in, {grains:.0f} gr {what} {length / 0.0254:.3f} in "
+                f"bullet.length: a {diameter / INCH:.3f} in, {grains:.0f} gr {what} {length / INCH:.3f} in "
                 f"long would need an average density of {need / 1000:.1f} g/cm3, far below a {t.name} "
                 f"bullet's {t.density / 1000:.1f}: check bullet.length and bullet.weight"
             )
