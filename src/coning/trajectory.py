@@ -673,12 +673,22 @@ def _row(shot: Shot, mach, elevation: float, x: float, s, kind: str = "range", c
     )
 
 
-def _refine(seg: _Segment, x0: float, s0, m0: float, x1: float, s1, m1: float, target: float):
+TAYLOR_PROBE = 1e-3  # m: the difference quotient's length for dM/dx along the rates
+TAYLOR_REACH = 1e-2  # m: the longest first-order Taylor correction of a Mach event's state
+
+
+def _refine(seg: _Segment, x0: float, s0, m0: float, x1: float, s1, m1: float, target: float, *, taylor: bool = False):
     """Exact crossing of Mach ``target`` inside one step.
 
     A first guess from the cubic Hermite interpolant of the state between the step ends (values and
     x-derivatives), then secant steps on the length of a real RK4 sub-step from ``x0``: the drag
     table's kinks (Mach 1.0 has one) make the interpolant alone a few decimetres off.
+
+    ``taylor`` (the Mach events, not the BC-band edges, which stay exact RK4 step ends): Newton steps
+    instead, each from a real RK4 sub-step from ``x0``, with dM/dx along the state's own rates; once the
+    Newton correction is under ``TAYLOR_REACH`` the state there is the sub-step's plus the correction times
+    its rates (first-order Taylor: off by about dx^2/2 times the second derivative, under 1e-8 m and
+    1e-8 Mach), so one or two sub-steps find a crossing instead of three or four.
     """
     rates, mach = seg.rates, seg.mach
     h = x1 - x0
@@ -707,9 +717,33 @@ def _refine(seg: _Segment, x0: float, s0, m0: float, x1: float, s1, m1: float, t
             hi, m_hi = theta, m
         theta = lo + (hi - lo) * (m_lo - target) / (m_lo - m_hi)
     lo, m_lo, hi, m_hi = 0.0, m0, 1.0, m1
+    step = stepper(rates)
+    if taylor:
+        for _ in range(30):
+            x = x0 + theta * h
+            s = step(x0, s0, theta * h)
+            m = mach(x, s)
+            if abs(m - target) < 1e-8:
+                return x, s
+            if m > target:
+                lo, m_lo = theta, m
+            else:
+                hi, m_hi = theta, m
+            d = rates(x, s[1], s[3], s[4], s[5])
+            e = TAYLOR_PROBE
+            slope = (mach(x + e, tuple(v + e * dv for v, dv in zip(s, d))) - m) / e  # dM/dx
+            dx = (target - m) / slope if slope < 0.0 else math.inf
+            if abs(dx) <= TAYLOR_REACH:
+                se = tuple(v + dx * dv for v, dv in zip(s, d))
+                if abs(mach(x + dx, se) - target) < 1e-8:
+                    return x + dx, se
+            nxt = theta + dx / h
+            if not lo < nxt < hi:
+                nxt = lo + (hi - lo) * (m_lo - target) / (m_lo - m_hi)
+            theta = nxt
+        return x0 + theta * h, s
     prev = (theta + 1.0, m + (m1 - m0))  # the step's mean dM/dtheta seeds the secant
     s = s1
-    step = stepper(rates)
     for _ in range(30):
         s = step(x0, s0, theta * h)
         m = mach(x0 + theta * h, s)
@@ -832,9 +866,9 @@ def _solve(shot: Shot, stops: list[float], elevation: float, dense: bool, events
                 while thresholds and m_now <= thresholds[0][0]:
                     target, name = thresholds.pop(0)
                     if x_sub != x_prev and m_sub > target:
-                        xe, se = _refine(band, x_sub, s_sub, m_sub, x, s, m_now, target)
+                        xe, se = _refine(band, x_sub, s_sub, m_sub, x, s, m_now, target, taylor=True)
                     else:
-                        xe, se = _refine(band, x_prev, s_prev, m_prev, x, s, m_now, target)
+                        xe, se = _refine(band, x_prev, s_prev, m_prev, x, s, m_now, target, taylor=True)
                     t_dx_e = (
                         t_dx_prev + _t_dx_step(xe - x_prev, s_prev[0], s_prev[3], se[0], se[3]) if closed_form else 0.0
                     )
@@ -873,7 +907,7 @@ def time_to_mach(shot: Shot, target: float, elevation: float | None = None, limi
             return None
         m_now = seg.mach(x, s)
         if m_now <= target:
-            xe, se = _refine(band, x_prev, s_prev, m_prev, x, s, m_now, target)
+            xe, se = _refine(band, x_prev, s_prev, m_prev, x, s, m_now, target, taylor=True)
             return _row(shot, seg.mach, elevation, xe, se, kind=f"mach {target:g}")
         m_prev = m_now
     return None
