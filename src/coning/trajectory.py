@@ -649,28 +649,20 @@ def _row(shot: Shot, mach, elevation: float, x: float, s, kind: str = "range", c
     y_bore = -shot.sight_height + x * math.tan(elevation)
     if coriolis_horizontal:
         return Row(
-            range=x,
-            time=t,
-            drop=-y,
-            windage=z + coriolis_horizontal,
-            velocity=math.sqrt(v2),
-            mach=mach(x, s),
-            energy=0.5 * shot.mass * v2,
-            drop_bore=y_bore - y,
-            kind=kind,
-            coriolis_horizontal=coriolis_horizontal,
+            x,
+            t,
+            -y,
+            z + coriolis_horizontal,
+            math.sqrt(v2),
+            mach(x, s),
+            0.5 * shot.mass * v2,
+            y_bore - y,
+            kind,
+            0.0,
+            coriolis_horizontal,
         )
-    return Row(
-        range=x,
-        time=t,
-        drop=-y,
-        windage=z,
-        velocity=math.sqrt(v2),
-        mach=mach(x, s),
-        energy=0.5 * shot.mass * v2,
-        drop_bore=y_bore - y,
-        kind=kind,
-    )
+    # positional, in Row's order (a named tuple built from keywords costs twice as much)
+    return Row(x, t, -y, z, math.sqrt(v2), mach(x, s), 0.5 * shot.mass * v2, y_bore - y, kind)
 
 
 TAYLOR_PROBE = 1e-3  # m: the difference quotient's length for dM/dx along the rates
