@@ -1635,7 +1635,14 @@ BUNDLED = Path(__file__).absolute().parent / "profiles"  # package data (pyproje
 
 
 def bundled_names() -> list[str]:
-    return sorted(p.stem for p in BUNDLED.glob("*.toml"))
+    """The bundled profiles' names (package data: read from the folder once per process)."""
+    global _BUNDLED_NAMES
+    if _BUNDLED_NAMES is None:
+        _BUNDLED_NAMES = tuple(sorted(p.stem for p in BUNDLED.glob("*.toml")))
+    return list(_BUNDLED_NAMES)
+
+
+_BUNDLED_NAMES: tuple[str, ...] | None = None
 
 
 def _close_match(word: str, choices: list[str]) -> list[str]:
