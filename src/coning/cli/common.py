@@ -450,8 +450,8 @@ def emit(tabs, fmt, doc, columns: Optional[str] = None):
         doc = document(doc if doc is not None else {"rows": render.json_rows(tabs[0])})
     sink = DOCUMENTS.get(None)
     if fmt == "json" and sink is not None and not sink:  # ``coning batch``: the document itself, not its text
-        value = render.json_value(doc)
-        if render.plain_json(value):
+        value = render.plain_json_value(doc)
+        if value is not None:
             sink.append(value)
             return
     text = render.emit(tabs, fmt, doc, columns=columns, quiet=quiet(), hints=COLUMN_HINTS)

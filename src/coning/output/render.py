@@ -150,6 +150,45 @@ def plain_json(obj: Any) -> bool:
     return False
 
 
+def plain_json_value(doc: dict) -> Any:
+    """``json_value(doc)`` when ``plain_json`` holds for it, else None, in one walk of the document instead
+    of three (``coning batch`` hands each request's document on as values): the same checks (a NaN or an
+    infinity anywhere raises ``RenderError``), the same values."""
+    plain = True
+
+    def walk(obj: Any) -> Any:
+        nonlocal plain
+        kind = type(obj)
+        if kind is float:
+            if not math.isfinite(obj):
+                raise RenderError("a result is not a finite number (NaN or infinity); refusing to print it")
+            return 0.0 if obj == 0 else obj
+        if kind is str or kind is int or kind is bool or obj is None:
+            return obj
+        if isinstance(obj, float):
+            value = 0.0 if obj == 0 else obj
+            if not math.isfinite(obj):
+                raise RenderError("a result is not a finite number (NaN or infinity); refusing to print it")
+            if type(value) is not float:
+                plain = False
+            return value
+        if isinstance(obj, dict):
+            out = {}
+            for k, v in obj.items():
+                if type(k) is not str:
+                    plain = False
+                out[k] = walk(v)
+            return out
+        if isinstance(obj, (list, tuple)):
+            return [walk(v) for v in obj]
+        if kind not in _PLAIN:
+            plain = False
+        return obj
+
+    value = walk(doc)
+    return value if plain else None
+
+
 def json_rows(tab: Tabular) -> list[dict[str, Any]]:
     return [{c.key: clean(r.get(c.key), c.data_digits) for c in tab.columns if c.key in r} for r in tab.rows]
 
