@@ -451,6 +451,7 @@ def _model(shot: Shot, *, wind: bool = True, level: bool = False, zero: bool = F
             ratio = 1.0 - lapse_t * (x * sin_l + s[1] * cos_l)
             return math.sqrt(ux * ux + uy * uy + uz * uz) / (a0 * math.sqrt(ratio))
 
+        mach.terms = (*v_wind, lapse_t, sin_l, cos_l, a0)  # for _solve's test of a crossing without the roots
         return _Segment(start, rates, mach, bands)
 
     if not wind:
@@ -829,8 +830,13 @@ def _solve(shot: Shot, stops: list[float], elevation: float, dense: bool, events
     thresholds = [th for th in thresholds if m_prev > th[0]]
     vmin2 = shot.min_velocity**2
     edges = model.edges_below(m_prev)
+    # The Mach events: at each step end the squared airspeed is held against the next threshold's (no square
+    # roots); only a step that may cross it takes the Mach numbers at its ends, with the functions the steps
+    # that ended there flew (``prev_mach``), as refining it needs.
+    prev_mach, known = mach, True  # m_prev is the Mach at x when known
     for seg, nodes in pieces:
         step, mach = stepper(seg.rates), seg.mach
+        wx, wy, wz, lapse_t, sin_l, cos_l, a0 = mach.terms
         for x_next in nodes:
             s_prev, x_prev = s, x
             band = seg
@@ -854,18 +860,28 @@ def _solve(shot: Shot, stops: list[float], elevation: float, dense: bool, events
                 t_dx_prev = t_dx
                 t_dx += _t_dx_step(x - x_prev, s_prev[0], s_prev[3], s[0], s[3])
             if thresholds:
-                m_now = mach(x, s)
-                while thresholds and m_now <= thresholds[0][0]:
-                    target, name = thresholds.pop(0)
-                    if x_sub != x_prev and m_sub > target:
-                        xe, se = _refine(band, x_sub, s_sub, m_sub, x, s, m_now, target, taylor=True)
-                    else:
-                        xe, se = _refine(band, x_prev, s_prev, m_prev, x, s, m_now, target, taylor=True)
-                    t_dx_e = (
-                        t_dx_prev + _t_dx_step(xe - x_prev, s_prev[0], s_prev[3], se[0], se[3]) if closed_form else 0.0
-                    )
-                    evs.append(_row(shot, mach, elevation, xe, se, name, per_t_dx * t_dx_e))
-                m_prev = m_now
+                ux, uy, uz = s[3] - wx, s[4] - wy, s[5] - wz
+                limit = thresholds[0][0] * a0
+                ratio = 1.0 - lapse_t * (x * sin_l + s[1] * cos_l)
+                if ux * ux + uy * uy + uz * uz > limit * limit * ratio * (1.0 + 1e-9):  # clearly above it
+                    known, prev_mach = False, mach
+                else:
+                    if not known:
+                        m_prev = prev_mach(x_prev, s_prev)
+                    m_now = mach(x, s)
+                    while thresholds and m_now <= thresholds[0][0]:
+                        target, name = thresholds.pop(0)
+                        if x_sub != x_prev and m_sub > target:
+                            xe, se = _refine(band, x_sub, s_sub, m_sub, x, s, m_now, target, taylor=True)
+                        else:
+                            xe, se = _refine(band, x_prev, s_prev, m_prev, x, s, m_now, target, taylor=True)
+                        t_dx_e = (
+                            t_dx_prev + _t_dx_step(xe - x_prev, s_prev[0], s_prev[3], se[0], se[3])
+                            if closed_form
+                            else 0.0
+                        )
+                        evs.append(_row(shot, mach, elevation, xe, se, name, per_t_dx * t_dx_e))
+                    m_prev, known, prev_mach = m_now, True, mach
             if dense:
                 dense_rows.append(_row(shot, mach, elevation, x, s, "range", per_t_dx * t_dx))
             if x in wanted:
