@@ -666,7 +666,6 @@ def _row(shot: Shot, mach, elevation: float, x: float, s, kind: str = "range", c
     return Row(x, t, -y, z, math.sqrt(v2), mach(x, s), 0.5 * shot.mass * v2, y_bore - y, kind)
 
 
-TAYLOR_PROBE = 1e-3  # m: the difference quotient's length for dM/dx along the rates
 TAYLOR_REACH = 1e-2  # m: the longest first-order Taylor correction of a Mach event's state
 
 
@@ -712,6 +711,7 @@ def _refine(seg: _Segment, x0: float, s0, m0: float, x1: float, s1, m1: float, t
     lo, m_lo, hi, m_hi = 0.0, m0, 1.0, m1
     step = stepper(rates)
     if taylor:
+        wx, wy, wz, lapse_t, sin_l, cos_l, a0 = mach.terms
         for _ in range(30):
             x = x0 + theta * h
             s = step(x0, s0, theta * h)
@@ -722,12 +722,18 @@ def _refine(seg: _Segment, x0: float, s0, m0: float, x1: float, s1, m1: float, t
                 lo, m_lo = theta, m
             else:
                 hi, m_hi = theta, m
-            d = rates(x, s[1], s[3], s[4], s[5])
-            e = TAYLOR_PROBE
-            slope = (mach(x + e, tuple(v + e * dv for v, dv in zip(s, d))) - m) / e  # dM/dx
+            d0_, d1_, d2_, d3_, d4_, d5_ = rates(x, s[1], s[3], s[4], s[5])
+            # dM/dx of M = |u| / (a0 sqrt(1 - lapse_t (x sin + y cos))) along the rates
+            ux, uy, uz = s[3] - wx, s[4] - wy, s[5] - wz
+            ratio = 1.0 - lapse_t * (x * sin_l + s[1] * cos_l)
+            slope = m * (
+                (ux * d3_ + uy * d4_ + uz * d5_) / (ux * ux + uy * uy + uz * uz)
+                + 0.5 * lapse_t * (sin_l + d1_ * cos_l) / ratio
+            )
             dx = (target - m) / slope if slope < 0.0 else math.inf
             if abs(dx) <= TAYLOR_REACH:
-                se = tuple(v + dx * dv for v, dv in zip(s, d))
+                t_, y_, z_, vx_, vy_, vz_ = s
+                se = (t_ + dx * d0_, y_ + dx * d1_, z_ + dx * d2_, vx_ + dx * d3_, vy_ + dx * d4_, vz_ + dx * d5_)
                 if abs(mach(x + dx, se) - target) < 1e-8:
                     return x + dx, se
             nxt = theta + dx / h
