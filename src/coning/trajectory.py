@@ -451,6 +451,7 @@ def _model(shot: Shot, *, wind: bool = True, level: bool = False, zero: bool = F
             ratio = 1.0 - lapse_t * (x * sin_l + s[1] * cos_l)
             return math.sqrt(ux * ux + uy * uy + uz * uz) / (a0 * math.sqrt(ratio))
 
+        mach.terms = (*v_wind, lapse_t, sin_l, cos_l, a0)  # for _solve's test of a crossing without the roots
         return _Segment(start, rates, mach, bands)
 
     if not wind:
@@ -651,36 +652,37 @@ def _row(shot: Shot, mach, elevation: float, x: float, s, kind: str = "range", c
     y_bore = -shot.sight_height + x * math.tan(elevation)
     if coriolis_horizontal:
         return Row(
-            range=x,
-            time=t,
-            drop=-y,
-            windage=z + coriolis_horizontal,
-            velocity=math.sqrt(v2),
-            mach=mach(x, s),
-            energy=0.5 * shot.mass * v2,
-            drop_bore=y_bore - y,
-            kind=kind,
-            coriolis_horizontal=coriolis_horizontal,
+            x,
+            t,
+            -y,
+            z + coriolis_horizontal,
+            math.sqrt(v2),
+            mach(x, s),
+            0.5 * shot.mass * v2,
+            y_bore - y,
+            kind,
+            0.0,
+            coriolis_horizontal,
         )
-    return Row(
-        range=x,
-        time=t,
-        drop=-y,
-        windage=z,
-        velocity=math.sqrt(v2),
-        mach=mach(x, s),
-        energy=0.5 * shot.mass * v2,
-        drop_bore=y_bore - y,
-        kind=kind,
-    )
+    # positional, in Row's order (a named tuple built from keywords costs twice as much)
+    return Row(x, t, -y, z, math.sqrt(v2), mach(x, s), 0.5 * shot.mass * v2, y_bore - y, kind)
 
 
-def _refine(seg: _Segment, x0: float, s0, m0: float, x1: float, s1, m1: float, target: float):
+TAYLOR_REACH = 1e-2  # m: the longest first-order Taylor correction of a Mach event's state
+
+
+def _refine(seg: _Segment, x0: float, s0, m0: float, x1: float, s1, m1: float, target: float, *, taylor: bool = False):
     """Exact crossing of Mach ``target`` inside one step.
 
     A first guess from the cubic Hermite interpolant of the state between the step ends (values and
     x-derivatives), then secant steps on the length of a real RK4 sub-step from ``x0``: the drag
     table's kinks (Mach 1.0 has one) make the interpolant alone a few decimetres off.
+
+    ``taylor`` (the Mach events, not the BC-band edges, which stay exact RK4 step ends): Newton steps
+    instead, each from a real RK4 sub-step from ``x0``, with dM/dx along the state's own rates; once the
+    Newton correction is under ``TAYLOR_REACH`` the state there is the sub-step's plus the correction times
+    its rates (first-order Taylor: off by about dx^2/2 times the second derivative, under 1e-8 m and
+    1e-8 Mach), so one or two sub-steps find a crossing instead of three or four.
     """
     rates, mach = seg.rates, seg.mach
     h = x1 - x0
@@ -709,9 +711,40 @@ def _refine(seg: _Segment, x0: float, s0, m0: float, x1: float, s1, m1: float, t
             hi, m_hi = theta, m
         theta = lo + (hi - lo) * (m_lo - target) / (m_lo - m_hi)
     lo, m_lo, hi, m_hi = 0.0, m0, 1.0, m1
+    step = stepper(rates)
+    if taylor:
+        wx, wy, wz, lapse_t, sin_l, cos_l, a0 = mach.terms
+        for _ in range(30):
+            x = x0 + theta * h
+            s = step(x0, s0, theta * h)
+            m = mach(x, s)
+            if abs(m - target) < 1e-8:
+                return x, s
+            if m > target:
+                lo, m_lo = theta, m
+            else:
+                hi, m_hi = theta, m
+            d0_, d1_, d2_, d3_, d4_, d5_ = rates(x, s[1], s[3], s[4], s[5])
+            # dM/dx of M = |u| / (a0 sqrt(1 - lapse_t (x sin + y cos))) along the rates
+            ux, uy, uz = s[3] - wx, s[4] - wy, s[5] - wz
+            ratio = 1.0 - lapse_t * (x * sin_l + s[1] * cos_l)
+            slope = m * (
+                (ux * d3_ + uy * d4_ + uz * d5_) / (ux * ux + uy * uy + uz * uz)
+                + 0.5 * lapse_t * (sin_l + d1_ * cos_l) / ratio
+            )
+            dx = (target - m) / slope if slope < 0.0 else math.inf
+            if abs(dx) <= TAYLOR_REACH:
+                t_, y_, z_, vx_, vy_, vz_ = s
+                se = (t_ + dx * d0_, y_ + dx * d1_, z_ + dx * d2_, vx_ + dx * d3_, vy_ + dx * d4_, vz_ + dx * d5_)
+                if abs(mach(x + dx, se) - target) < 1e-8:
+                    return x + dx, se
+            nxt = theta + dx / h
+            if not lo < nxt < hi:
+                nxt = lo + (hi - lo) * (m_lo - target) / (m_lo - m_hi)
+            theta = nxt
+        return x0 + theta * h, s
     prev = (theta + 1.0, m + (m1 - m0))  # the step's mean dM/dtheta seeds the secant
     s = s1
-    step = stepper(rates)
     for _ in range(30):
         s = step(x0, s0, theta * h)
         m = mach(x0 + theta * h, s)
@@ -805,8 +838,13 @@ def _solve(shot: Shot, stops: list[float], elevation: float, dense: bool, events
     thresholds = [th for th in thresholds if m_prev > th[0]]
     vmin2 = shot.min_velocity**2
     edges = model.edges_below(m_prev)
+    # The Mach events: at each step end the squared airspeed is held against the next threshold's (no square
+    # roots); only a step that may cross it takes the Mach numbers at its ends, with the functions the steps
+    # that ended there flew (``prev_mach``), as refining it needs.
+    prev_mach, known = mach, True  # m_prev is the Mach at x when known
     for seg, nodes in pieces:
         step, mach = stepper(seg.rates), seg.mach
+        wx, wy, wz, lapse_t, sin_l, cos_l, a0 = mach.terms
         for x_next in nodes:
             s_prev, x_prev = s, x
             band = seg
@@ -833,18 +871,28 @@ def _solve(shot: Shot, stops: list[float], elevation: float, dense: bool, events
                 t_dx_prev = t_dx
                 t_dx += _t_dx_step(x - x_prev, s_prev[0], s_prev[3], s[0], s[3])
             if thresholds:
-                m_now = mach(x, s)
-                while thresholds and m_now <= thresholds[0][0]:
-                    target, name = thresholds.pop(0)
-                    if x_sub != x_prev and m_sub > target:
-                        xe, se = _refine(band, x_sub, s_sub, m_sub, x, s, m_now, target)
-                    else:
-                        xe, se = _refine(band, x_prev, s_prev, m_prev, x, s, m_now, target)
-                    t_dx_e = (
-                        t_dx_prev + _t_dx_step(xe - x_prev, s_prev[0], s_prev[3], se[0], se[3]) if closed_form else 0.0
-                    )
-                    evs.append(_row(shot, mach, elevation, xe, se, name, per_t_dx * t_dx_e))
-                m_prev = m_now
+                ux, uy, uz = s[3] - wx, s[4] - wy, s[5] - wz
+                limit = thresholds[0][0] * a0
+                ratio = 1.0 - lapse_t * (x * sin_l + s[1] * cos_l)
+                if ux * ux + uy * uy + uz * uz > limit * limit * ratio * (1.0 + 1e-9):  # clearly above it
+                    known, prev_mach = False, mach
+                else:
+                    if not known:
+                        m_prev = prev_mach(x_prev, s_prev)
+                    m_now = mach(x, s)
+                    while thresholds and m_now <= thresholds[0][0]:
+                        target, name = thresholds.pop(0)
+                        if x_sub != x_prev and m_sub > target:
+                            xe, se = _refine(band, x_sub, s_sub, m_sub, x, s, m_now, target, taylor=True)
+                        else:
+                            xe, se = _refine(band, x_prev, s_prev, m_prev, x, s, m_now, target, taylor=True)
+                        t_dx_e = (
+                            t_dx_prev + _t_dx_step(xe - x_prev, s_prev[0], s_prev[3], se[0], se[3])
+                            if closed_form
+                            else 0.0
+                        )
+                        evs.append(_row(shot, mach, elevation, xe, se, name, per_t_dx * t_dx_e))
+                    m_prev, known, prev_mach = m_now, True, mach
             if dense:
                 dense_rows.append(_row(shot, mach, elevation, x, s, "range", per_t_dx * t_dx))
             if x in wanted:
@@ -880,7 +928,7 @@ def time_to_mach(shot: Shot, target: float, elevation: float | None = None, limi
             return None
         m_now = seg.mach(x, s)
         if m_now <= target:
-            xe, se = _refine(band, x_prev, s_prev, m_prev, x, s, m_now, target)
+            xe, se = _refine(band, x_prev, s_prev, m_prev, x, s, m_now, target, taylor=True)
             return _row(shot, seg.mach, elevation, xe, se, kind=f"mach {target:g}")
         m_prev = m_now
     return None
