@@ -294,3 +294,25 @@ def test_a_fit_s_drag_sd_is_relative_to_its_own_parameter():
     assert from_truing(both, 0.9)["drag"] == pytest.approx(0.01 / s)
     knot = Truing(drag_scale=curve, covariance_parameters=("drag_scale@0.90",), covariance=((0.02**2,),))
     assert from_truing(knot, 0.9)["drag"] == pytest.approx(0.02 / k)
+
+
+def test_knots_say_nothing_of_the_drag_at_or_above_the_top_knot():
+    """Review E, item 3: the fit holds k = 1 from the curve's top knot up, so without a global "drag_scale"
+    a target flown there takes the default drag SD (and says so), not the nearest knot's."""
+    from coning.model import Truing
+    from coning.wez import from_truing
+
+    curve = ((0.9, 1.08), (1.1, 1.03), (1.2, 1.0))
+    knots = Truing(
+        drag_scale=curve,
+        covariance_parameters=("muzzle_velocity", "drag_scale@0.90", "drag_scale@1.10"),
+        covariance=((9.0, 0.0, 0.0), (0.0, 0.02**2, 0.0), (0.0, 0.0, 0.03**2)),
+    )
+    below = from_truing(knots, 1.12)
+    assert below["drag_parameter"] == "drag_scale@1.10" and below["drag"] == pytest.approx(0.03 / 1.03)
+    above = from_truing(knots, 1.35)
+    assert "drag" not in above and "rho" not in above and above["drag_beyond"] == (1.35, 1.2)
+    assert above["mv"] == pytest.approx(3.0)
+    assert "drag" not in from_truing(knots, 1.2)  # at the top knot too
+    glob = Truing(drag_scale=curve, covariance_parameters=("drag_scale",), covariance=((0.01**2,),))
+    assert from_truing(glob, 1.35)["drag"] == pytest.approx(0.01)  # a global scale covers every Mach

@@ -145,7 +145,9 @@ def from_truing(truing: Truing | None, mach: float) -> dict:
     """What a fit's covariance (or, without one, its standard errors and correlation) says of the MV (m/s) and the drag (relative SD of the drag, at ``mach``):
     {"mv": sd, "drag": sd, "rho": correlation of the MV and drag errors, "drag_parameter": name}; empty
     without one. The drag is the whole-curve multiplier "drag_scale" or else the "drag_scale@M" knot nearest
-    the Mach flown at the target; its SD is relative to the trued scale there."""
+    the Mach flown at the target; its SD is relative to the trued scale there. Knots only and a Mach at or
+    above the curve's top knot (where the fit holds k = 1): no "drag" but "drag_beyond" = (Mach, top knot's
+    Mach), the covariance saying nothing of the drag there."""
     if truing is None:
         return {}
     if truing.covariance_parameters:
@@ -169,7 +171,12 @@ def from_truing(truing: Truing | None, mach: float) -> dict:
     j = names.index("drag_scale") if "drag_scale" in names else None
     if j is None:
         knots = [(float(n.split("@")[1]), k) for k, n in enumerate(names) if n.startswith("drag_scale@")]
-        if knots:
+        top_mach = max(m for m, _ in truing.drag_scale) if truing.drag_scale else None
+        if knots and top_mach is not None and mach >= top_mach:
+            # At and above the curve's top knot the fit holds k = 1 (truing.drag_scale): no knot's variance
+            # is the drag's there, and without a global "drag_scale" the covariance says nothing of it.
+            out["drag_beyond"] = (mach, top_mach)
+        elif knots:
             j = min(knots, key=lambda mk: abs(mk[0] - mach))[1]
     if j is not None and cov[j, j] > 0:
         # The relative drag SD: the trued curve is s k(M) with s the global scale (the factor at the top knot,
@@ -214,6 +221,12 @@ def prepare(profile: Profile, distance: float, errors: Errors, targets, **correc
         unc = replace(unc, bc=cov["drag"])
         sources["bc"] = f"{cov['label']} {cov['drag_parameter']}"
         parameter = cov["drag_parameter"]
+    elif errors.truing_drag and "drag_beyond" in cov:
+        at, top = cov["drag_beyond"]
+        sources["bc"] = (
+            f"{sources.get('bc', 'default')} (Mach {at:.2f} at the target is at or above the trued curve's top "
+            f"knot, Mach {top:.2f}, where the fit holds it at 1: {cov['label']} says nothing of the drag there)"
+        )
     if errors.truing_mv and errors.truing_drag and "rho" in cov:
         rho = -cov["rho"]  # a larger drag is a smaller BC
         sources["correlation"] = cov["label"]

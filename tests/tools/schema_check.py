@@ -297,7 +297,7 @@ def samples(scratch: Path) -> list[list[str]]:
             ["reticle", "--range", "300,600", "--wind", "10", *u],
             ["compare", "paper-308-168", "m118lr-175", "--range", "300,600", *u],
             ["compare", "m118lr-175", "6.5cm-140-eldm", "--plot", str(scratch / f"cmp-{units}.svg"), "--force", *u],
-            ["compare", "paper-308-168", "6.5cm-140-eldm", "--range", "600", "--target", "18x30in", *u],
+            ["compare", "paper-308-168", "6.5cm-140-eldm", "--range", "0,600", "--target", "18x30in", *u],
             ["reticle", "--reticle", "moa-hash", "--magnification", "5", "--range", "500", *u],
             ["wez", "--range", "500", "--max-shots", "500", "--plot", str(scratch / f"wez-{units}.svg"), "--force", *u],
             ["wez", "--range", "800", "--only", "precision,mv", "--precision-sd", "0.2moa", "--max-shots", "500", *u],

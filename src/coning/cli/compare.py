@@ -87,16 +87,20 @@ def register(app, profile_app) -> None:
         if not ranges:
             raise UsageProblem("--range: expected at least one range")
         wind_label = "1 mph" if system == "imperial" else "1 m/s"
+        # The wind's own hold per mph (m/s): the windage with that wind from 9 o'clock less the windage with
+        # none, so spin drift (and anything else the calm flight has) is not counted as wind.
         per_wind = dict(overrides, wind=wind_label.replace(" ", ""), wind_from="9oclock", wind_zone=None)
+        calm = dict(overrides, wind="0", wind_from="9oclock", wind_zone=None)
         loads = []
         for ref in profiles:
             prof, _ = load(ref, overrides, system)
             rt = table.build(prof, ranges, **corrections)
             tab, doc = views.range_table(rt, out)
-            per_prof, _ = load(ref, per_wind, system)
-            per_tab, per_doc = views.range_table(table.build(per_prof, ranges, **corrections), out)
-            per_doc["_tab"] = per_tab
-            loads.append((prof, tab, _json(doc), {**_json(per_doc), "_tab": per_tab}))
+            flown = []
+            for over in (per_wind, calm):
+                p, _ = load(ref, over, system)
+                flown.append(views.range_table(table.build(p, ranges, **corrections), out)[0].rows)
+            loads.append((prof, tab, _json(doc), _wind_per(*flown)))
         hits = None
         targets_text = None
         if target is not None:
@@ -116,6 +120,13 @@ def _json(doc: dict) -> dict:
     from ..output import render
 
     return json.loads(render.to_json({k: v for k, v in doc.items() if k != "_tab"}))
+
+
+def _wind_per(windy: list[dict], calm: list[dict]) -> list[dict]:
+    """Per range, the wind's hold (MOA, mil): the windy flight's windage less the calm one's."""
+    return [
+        {f"windage_{u}": w[f"windage_{u}"] - c[f"windage_{u}"] for u in ("moa", "mil")} for w, c in zip(windy, calm)
+    ]
 
 
 def _hits(loads, ranges, target, out, corrections):

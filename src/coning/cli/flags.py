@@ -44,7 +44,7 @@ HINTS = {
 VIEW_HINTS = {
     "verbose": "-v/--verbose",
     "chrono_fit": "`coning true fit PROFILE --chrono-file {source}`",
-    "compare_wind": "`coning table` with --wind {speed} --wind-from 9oclock",
+    "compare_wind": "`coning table`'s windage with --wind {speed} --wind-from 9oclock less its windage with --wind 0",
     "jump_wind": "give a crosswind to compute the jump, e.g. --wind 10 --wind-from 9oclock",
     "jump_method": "[corrections] jump_method, --jump-method",
     "mc_wind_from": "--wind-from, or [wind] from, sets it",

@@ -8,10 +8,12 @@ KEYS = ("elevation_moa", "elevation_mil", "windage_moa", "windage_mil")
 
 
 def view(loads, out, wind_label: str, targets_text: list[str] | None = None, hits=None):
-    """``loads``: (profile, table tab, table doc, wind-per table doc) per load, each from ``views.range_table``;
-    the cells are copied from those documents (JSON) and rows (terminal, CSV), so they are ``coning table``'s.
-    ``hits``: per load, per range, the hit probability and its interval (or None)."""
-    from .render import LABEL, Column, Tabular
+    """``loads``: (profile, table tab, table doc, wind per) per load, the first two from ``views.range_table``;
+    the cells are copied from those documents (JSON) and rows (terminal, CSV), so they are ``coning table``'s;
+    wind per: per range, the wind's own hold per unit wind (``windage_moa``/``_mil``, spin drift not counted).
+    ``hits``: per load, per range, the hit probability and its interval, None at a range not flown (0): its
+    cell is "-" and its JSON null."""
+    from .render import LABEL, Column, Tabular, clean
 
     first = loads[0][0]
     from .views import ANGLE_LABEL, dial_unit
@@ -37,15 +39,19 @@ def view(loads, out, wind_label: str, targets_text: list[str] | None = None, hit
     for i in range(n):
         entries = []
         for k, (p, tab, doc, per) in enumerate(loads):
-            r, w = doc["rows"][i], per["rows"][i]
+            r, w = doc["rows"][i], per[i]
             e = {"load": k, **{key: r[key] for key in (rk, *KEYS, vk, ek)}}
-            e.update({"wind_per_moa": w["windage_moa"], "wind_per_mil": w["windage_mil"]})
+            e.update({"wind_per_moa": clean(w["windage_moa"], 4), "wind_per_mil": clean(w["windage_mil"], 4)})
             if hits is not None:
-                h = hits[k][i]
-                e.update({"hit_probability": round(h.probability, 5), "hit_probability_se": round(h.se, 5)})
+                h = hits[k][i]  # None at a range the WEZ does not fly (range 0)
+                e.update(
+                    {"hit_probability": None, "hit_probability_se": None}
+                    if h is None
+                    else {"hit_probability": round(h.probability, 5), "hit_probability_se": round(h.se, 5)}
+                )
             entries.append(e)
             trow = tab.rows[i]
-            wrow = loads[k][3]["_tab"].rows[i]
+            wrow = per[i]
             row = {
                 rk: trow[rk],
                 "load": f"{k + 1}: {p.name}",
@@ -56,12 +62,13 @@ def view(loads, out, wind_label: str, targets_text: list[str] | None = None, hit
                 ek: trow[ek],
             }
             if hits is not None:
-                row["hit_pct"] = hits[k][i].probability * 100
+                row["hit_pct"] = None if hits[k][i] is None else hits[k][i].probability * 100
             rows.append(row)
         doc_rows.append({rk: loads[0][2]["rows"][i][rk], "loads": entries})
     foot = [
-        "each load zeroed on its own; every cell is the one `coning table PROFILE` prints (wind per "
-        f"{wind_label}: {H.hint(out, 'compare_wind', speed=wind_label.split()[0])})",
+        "each load zeroed on its own; every cell is the one `coning table PROFILE` prints, but wind per "
+        f"{wind_label}: the wind's own hold, {H.hint(out, 'compare_wind', speed=wind_label.split()[0])} "
+        "(spin drift not counted)",
     ]
     if hits is not None:
         foot.append(

@@ -13,7 +13,7 @@ from .. import units as U
 PLAIN = {
     "verbose": "verbose",
     "chrono_fit": "`coning true fit` of the profile with these velocities",
-    "compare_wind": "`coning table` with a {speed} wind from 9 o'clock",
+    "compare_wind": "`coning table`'s windage with a {speed} wind from 9 o'clock less its windage with no wind",
     "jump_wind": "give a crosswind to compute the jump",
     "jump_method": "[corrections] jump_method",
     "mc_wind_from": "[wind] from sets it",
