@@ -316,3 +316,12 @@ def test_knots_say_nothing_of_the_drag_at_or_above_the_top_knot():
     assert "drag" not in from_truing(knots, 1.2)  # at the top knot too
     glob = Truing(drag_scale=curve, covariance_parameters=("drag_scale",), covariance=((0.01**2,),))
     assert from_truing(glob, 1.35)["drag"] == pytest.approx(0.01)  # a global scale covers every Mach
+
+
+def test_a_range_sd_over_its_limit_is_refused_before_solving(coning):
+    """Review E, item 4: the limit is checked first, not answered by the range the SD would have flown to."""
+    p = coning("wez", "m118lr-175", "--range", "800", "--range-sd", "1000yd")
+    assert p.returncode == 2 and "Traceback" not in p.stderr
+    assert p.stderr.strip().splitlines() == [
+        "coning: error: --range-sd: an SD over 20 % of the range is not a range estimate"
+    ]

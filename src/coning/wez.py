@@ -209,6 +209,9 @@ def prepare(profile: Profile, distance: float, errors: Errors, targets, **correc
     """The Monte Carlo problem at ``distance`` (``montecarlo.prepare``) with the errors resolved there: a
     trued profile's covariance replaces the MV and drag SDs where ``errors`` asks for it."""
     unc = errors.uncertainty
+    # the SD limits first: M.prepare solves out to a few range SDs beyond the target, so an SD beyond its limit
+    # would otherwise be answered by a range not reached instead of by the limit it breaks
+    check(profile, distance, errors, targets)
     mc = M.prepare(profile, distance, unc, targets[0], **corrections)
     cov = from_truing(profile.truing, mc.nominal.mach)
     sources = dict(errors.sources)
