@@ -88,3 +88,23 @@ def test_an_existing_picture_is_kept_without_force(coning, tmp_path):
     p = coning("reticle", "--range", "500", "--out", str(out))
     assert p.returncode == 2 and "--force" in p.stderr
     assert out.read_text(encoding="utf-8") == "mine"
+
+
+def test_a_hold_beyond_the_reticle_says_dial_instead(coning, coning_json):
+    """Review E, item 5: mil-hash goes 10 mil down; a longer come-up is flagged, in text and JSON, not drawn
+    silently off the tree; the card's hold column says "dial" there."""
+    ret = RT.load("mil-hash")
+    assert ret.reach == (-6.0, 6.0, -10.0, 3.0)
+    assert ret.covers(0.5, -9.99) and not ret.covers(0.0, -10.5) and not ret.covers(6.5, 0.0)
+    doc = coning_json("reticle", "m118lr-175", "--reticle", "mil-hash", "--range", "500,1200")
+    near, far = doc["rows"]
+    assert near["mark_up_mil"] > -10 and near["beyond_reticle"] is False
+    assert far["mark_up_mil"] < -10 and far["beyond_reticle"] is True
+    text = " ".join(coning("reticle", "m118lr-175", "--reticle", "mil-hash", "--range", "500,1200").stdout.split())
+    assert "beyond the reticle at 1200 yd" in text and "dial the come-up instead" in text
+    card = coning_json("card", "m118lr-175", "--reticle", "mil-dot")
+    holds = [ln["cells"][-1] for ln in card["lines"] if ln["kind"] != "event"]
+    dial = [h for h in holds if h == "dial"]
+    shown = [float(h) for h in holds if h != "dial"]
+    assert dial and shown and max(shown) <= 5.5  # mil-dot's tree reaches 5.5 mil down
+    assert any('Hold "dial"' in n for n in card["notes"])

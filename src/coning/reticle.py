@@ -72,6 +72,21 @@ class Reticle:
         values += [max(abs(m.x), abs(m.y)) + m.size for m in self.marks]
         return max(values, default=1.0)
 
+    @property
+    def reach(self) -> tuple[float, float, float, float]:
+        """How far the drawn reticle goes from the centre: (left, right, down, up) as signed coordinates in its
+        unit (x right, y up): the box of its lines' ends and its marks' centres, 0 where nothing is drawn."""
+        xs = [v for ln in self.lines for v in (ln.x1, ln.x2)] + [m.x for m in self.marks]
+        ys = [v for ln in self.lines for v in (ln.y1, ln.y2)] + [m.y for m in self.marks]
+        return min(xs, default=0.0), max(xs, default=0.0), min(ys, default=0.0), max(ys, default=0.0)
+
+    def covers(self, right: float, up: float) -> bool:
+        """Whether a mark ``right``, ``up`` of the centre (reticle units) is within the reticle's reach (a hold
+        beyond it has nothing to hold on: dial instead)."""
+        left_most, right_most, down_most, up_most = self.reach
+        tol = 1e-9
+        return left_most - tol <= right <= right_most + tol and down_most - tol <= up <= up_most + tol
+
 
 def bundled_names() -> list[str]:
     return sorted(p.stem for p in BUNDLED_DIR.glob("*.toml"))
@@ -184,6 +199,7 @@ class Hold:
     windage: float  # rad, the table's windage to dial (right positive)
     mark_right: float  # the mark to put on the target, right of the centre, in reticle units as marked
     mark_up: float  # up of the centre (negative: below), in reticle units as marked
+    on_reticle: bool = True  # False: the mark is beyond the drawn reticle (Reticle.covers): dial instead
 
 
 def holds(
@@ -195,13 +211,15 @@ def holds(
     out = []
     for r in rt.rows:
         per = reticle.angle * scale
+        right, up = -r.windage_dial / per, -r.elevation / per
         out.append(
             Hold(
                 range=r.range,
                 elevation=r.elevation,
                 windage=r.windage_dial,
-                mark_right=-r.windage_dial / per,
-                mark_up=-r.elevation / per,
+                mark_right=right,
+                mark_up=up,
+                on_reticle=reticle.covers(right, up),
             )
         )
     return tuple(out), rt

@@ -18,8 +18,14 @@ def add_to_card(card, base, out, *, reticle=None, magnification=None, hits=None,
         label = "mil" if reticle.unit == "mil" else "MOA"
         groups.append((f"hold {reticle.name}", 1))
         columns.append(label)
+        beyond = []
         for cells, r in zip(per_row, base.rows):
-            cells.append(f"{r.elevation / (reticle.angle * scale):.2f}")
+            hold = r.elevation / (reticle.angle * scale)
+            if reticle.covers(0.0, -hold):  # the column is the come-up alone
+                cells.append(f"{hold:.2f}")
+            else:  # past the reticle's last mark: nothing to hold on
+                cells.append("dial")
+                beyond.append(hold)
         plane = (
             f"; second focal plane, scaled to {magnification:g}x (each {label} marked is {scale:.3g} {label})"
             if reticle.focal_plane == "sfp" and magnification is not None
@@ -31,6 +37,11 @@ def add_to_card(card, base, out, *, reticle=None, magnification=None, hits=None,
             f"Hold: the no-wind come-up on the {reticle.name} reticle, in {label} below the centre "
             f"(`coning reticle`){plane}."
         )
+        if beyond:
+            notes.append(
+                f'Hold "dial": the come-up ({min(beyond):.2f} {label} and more) is beyond the {reticle.name} '
+                f"reticle, which reaches {-reticle.reach[2]:g} {label} below the centre: dial it instead."
+            )
     if hits is not None:
         groups.append(("WEZ", 1))
         columns.append("hit %")

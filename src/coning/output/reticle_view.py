@@ -103,6 +103,7 @@ def view(reticle, holds, rt, prof, out, magnification):
                 "elevation_moa": clean(h.elevation / U.MOA, 4),
                 "windage_mil": clean(h.windage / U.MIL, 4),
                 "windage_moa": clean(h.windage / U.MOA, 4),
+                "beyond_reticle": not h.on_reticle,
             }
         )
     if sfp:
@@ -121,6 +122,15 @@ def view(reticle, holds, rt, prof, out, magnification):
         "reticle to put on the target (right and up of the centre; negative = left, below)",
         plane,
     ]
+    beyond = [h for h in holds if not h.on_reticle]
+    if beyond:
+        left_most, right_most, down_most, up_most = reticle.reach
+        at = ", ".join(f"{out('range', h.range):.0f}" for h in beyond)
+        foot.append(
+            f"beyond the reticle at {at} {r_unit}: the mark is past its last mark or line (it reaches "
+            f"{-down_most:g} {label} below the centre, {up_most:g} above, {-left_most:g} left, {right_most:g} "
+            "right): dial the come-up instead"
+        )
     tab = Tabular(
         title=f"Holds on {reticle.name}: {prof.name}, {prof.bullet.name}",
         columns=cols,
