@@ -188,3 +188,19 @@ def test_true_wind_command_prints_and_writes_nothing(capsys, tmp_path):
     assert doc["schema"] == "coning.true.wind" and doc["written"] is False and doc["crosswind_mph"] < 0
     code, _, err = run(["true", "wind", str(path), "--at", "800yd", "--impact", "0.3mil"], capsys)
     assert code == 2 and "--impact" in err
+
+
+def test_true_wind_words_its_warning_in_the_document_units_and_suggests_no_refused_wind(coning, coning_json):
+    """Review E, item 6: the implausible-crosswind warning is in mph in imperial output (not m/s), and a wind
+    above what --wind takes (224 mph) is not suggested as a --wind value."""
+    run = ("true", "wind", "m118lr-175", "--at", "800yd", "--impact", "60mil-right")
+    doc = coning_json(*run)
+    assert doc["crosswind_mph"] > 224
+    (warning,) = [w for w in doc["warnings"] if "plausible" in w]
+    assert f"a {doc['crosswind_mph']:.0f} mph crosswind" in warning and "m/s" not in warning
+    text = " ".join(coning(*run).stdout.split())
+    assert "fly it with --wind" not in text and "beyond what --wind takes (at most 224 mph)" in text
+    metric = coning_json(*run, "--units", "metric")
+    assert any(f"a {metric['crosswind_mps']:.0f} m/s crosswind" in w for w in metric["warnings"])
+    small = " ".join(coning("true", "wind", "m118lr-175", "--at", "800yd", "--impact", "1mil-right").stdout.split())
+    assert "fly it with --wind" in small

@@ -19,6 +19,7 @@ from dataclasses import replace
 from . import table as _table
 from .errors import InputError, RangeNotReached, SolverError
 from .model import Profile
+from .profile import MAX_WIND
 from .records import dataclass
 
 TOLERANCE = 1e-5  # m of windage at the range
@@ -40,7 +41,9 @@ class WindTruing:
     speed: float  # m/s, the wind that explains the miss: its speed ...
     direction: float  # rad, ... and where it blows from
     per_mil: float  # m/s of crosswind per mil of miss at this range
-    warnings: tuple[str, ...] = ()
+    implausible: bool = False  # the crosswind is beyond PLAUSIBLE: the miss is more than wind
+    zones_alike: bool = False  # the profile has wind zones: the crosswind is added to each alike
+    flyable: bool = True  # the wind found is within MAX_WIND, the most a profile or --wind takes
 
 
 def crosswind_of(speed: float, direction: float) -> float:
@@ -92,14 +95,6 @@ def true_wind(profile: Profile, range_: float, impact: float, **build) -> WindTr
     muzzle_speed, muzzle_from = w.at_muzzle()
     speed, direction = _add(muzzle_speed, muzzle_from, x1)
     cross = crosswind_of(muzzle_speed, muzzle_from) + x1
-    warnings = []
-    if abs(cross) > PLAUSIBLE:
-        warnings.append(
-            f"a {abs(cross):.0f} m/s crosswind is beyond any plausible wind: the miss is more than wind "
-            "(check the zero, the muzzle velocity and the hold)"
-        )
-    if w.zones:
-        warnings.append("the crosswind found is added to every wind zone alike (one miss cannot place it)")
     return WindTruing(
         range=range_,
         impact=impact,
@@ -110,5 +105,7 @@ def true_wind(profile: Profile, range_: float, impact: float, **build) -> WindTr
         speed=speed,
         direction=direction,
         per_mil=1e-3 * range_ / slope if slope else math.inf,
-        warnings=tuple(warnings),
+        implausible=abs(cross) > PLAUSIBLE,
+        zones_alike=bool(w.zones),
+        flyable=speed <= MAX_WIND,
     )

@@ -61,6 +61,7 @@ VIEW_HINTS = {
     "truing_uncertainty": "`coning table --truing-uncertainty` carries them to every range",
     "bc_sd": " (--bc-sd)",
     "wind_fly": "fly it with --wind {speed:.1f} --wind-from {bearing:.0f}deg ({clock})",
+    "wind_unflyable": "a {speed:.1f} {unit} wind is beyond what --wind takes (at most {top:.0f} {unit})",
     "card_ranges": "at --range",
     "card_winds": "--wind 0, and --wind W --wind-from 9oclock / 3oclock",
     "zero_check": "check: coning table --zero {zero:.1f}{unit}",

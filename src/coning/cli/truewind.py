@@ -93,8 +93,8 @@ def register(app, profile_app) -> None:
         if jump_method is not None:
             build["jump_method"] = jump_method
         res = W.true_wind(prof, rng, angle, **build)
-        if fmt not in ("table", "markdown"):
-            for w in res.warnings:
-                note(f"warning: {w}")
         tab, doc = V.true_wind(res, prof, out, impact)
+        if fmt not in ("table", "markdown"):
+            for w in doc["warnings"]:
+                note(f"warning: {w}")
         emit([tab], fmt, doc, columns)

@@ -29,6 +29,7 @@ PLAIN = {
     "truing_uncertainty": "`coning table` with the truing uncertainty carries them to every range",
     "bc_sd": "",
     "wind_fly": "fly it with a {speed:.1f} wind from {bearing:.0f}deg ({clock})",
+    "wind_unflyable": "a {speed:.1f} {unit} wind is beyond the most a profile's wind takes ({top:.0f} {unit})",
     "card_ranges": "at the ranges given",
     "card_winds": "no wind, and each wind from 9 and from 3 o'clock",
     "zero_check": "check: `coning table` zeroed at {zero:.1f} {unit}",

@@ -6,6 +6,7 @@ from __future__ import annotations
 import math
 
 from .. import units as U
+from ..profile import MAX_WIND
 from . import hints as H
 from .render import LABEL, Column, Tabular, clean
 from .views import clock_text, conditions, conditions_text, mil, moa, wind_reading
@@ -16,6 +17,19 @@ def _cross_text(cross: float, out) -> str:
         return "no crosswind"
     side = "from the left" if cross > 0 else "from the right"
     return f"{out('wind', abs(cross)):.1f} {out.unit('wind')} {side}"
+
+
+def warnings_of(res, out) -> list[str]:
+    """The truing's warnings (``WindTruing``'s facts), worded in the document's units."""
+    warnings = []
+    if res.implausible:
+        warnings.append(
+            f"a {out('wind', abs(res.crosswind)):.0f} {out.unit('wind')} crosswind is beyond any plausible wind: "
+            "the miss is more than wind (check the zero, the muzzle velocity and the hold)"
+        )
+    if res.zones_alike:
+        warnings.append("the crosswind found is added to every wind zone alike (one miss cannot place it)")
+    return warnings
 
 
 def true_wind(res, prof, out, impact_given: str) -> tuple[Tabular, dict]:
@@ -39,17 +53,23 @@ def true_wind(res, prof, out, impact_given: str) -> tuple[Tabular, dict]:
         {"quantity": "per mil of miss", "value": f"{out('wind', abs(res.per_mil)):.2f} {wu} of crosswind at {rng}"},
     ]
     sub = [conditions_text(prof, out)]
-    foot = [f"warning: {w}" for w in res.warnings]
-    foot += [
-        "printed for this shot, not written into the profile: "
-        + H.hint(
-            out,
-            "wind_fly",
-            speed=out("wind", res.speed),
-            bearing=math.degrees(res.direction) % 360,
-            clock=clock_text(res.direction),
+    warnings = warnings_of(res, out)
+    foot = [f"warning: {w}" for w in warnings]
+    if res.flyable:
+        fly = (
+            H.hint(
+                out,
+                "wind_fly",
+                speed=out("wind", res.speed),
+                bearing=math.degrees(res.direction) % 360,
+                clock=clock_text(res.direction),
+            )
+            + ", the profile's head or tail component kept"
         )
-        + ", the profile's head or tail component kept",
+    else:  # no flag value to suggest: the wind found is above what a wind may be given as
+        fly = H.hint(out, "wind_unflyable", speed=out("wind", res.speed), top=out("wind", MAX_WIND), unit=wu)
+    foot += [
+        "printed for this shot, not written into the profile: " + fly,
         "an estimate: it takes the whole horizontal miss as wind, and one shot carries the rifle's dispersion; "
         f"each 0.1 mil of the miss is {out('wind', abs(res.per_mil) * 0.1):.2f} {wu} of crosswind here, so a "
         "group's horizontal SD in mil times that is the wind's",
@@ -73,6 +93,6 @@ def true_wind(res, prof, out, impact_given: str) -> tuple[Tabular, dict]:
         "wind_from_deg": clean(math.degrees(res.direction) % 360, 2),
         out.key("wind", "crosswind_per_mil"): clean(out("wind", abs(res.per_mil)), 4),
         "written": False,
-        "warnings": list(res.warnings),
+        "warnings": warnings,
     }
     return tab, doc
