@@ -325,3 +325,10 @@ def test_a_range_sd_over_its_limit_is_refused_before_solving(coning):
     assert p.stderr.strip().splitlines() == [
         "coning: error: --range-sd: an SD over 20 % of the range is not a range estimate"
     ]
+
+
+def test_the_summary_says_a_level_never_reached_in_a_sentence_that_reads(coning):
+    """Review E, item 7: not "below 50 % from not within these ranges"."""
+    text = " ".join(coning("wez", "m118lr-175", "--range", "200,300", "--max-shots", "300", "--quiet").stdout.split())
+    assert "from not within" not in text
+    assert "hit probability not below 90 % at any range given, not below 50 % at any range given" in text

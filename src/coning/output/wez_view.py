@@ -171,14 +171,12 @@ def view(result, prof, out, raw_targets: list[str]):
         def at(level, d=d, ti=ti):
             x = d[out.key("range", f"below_{level}")]
             if x is None:
-                return "not within these ranges"
+                return f"not below {level} % at any range given"
             if result.ranges[0][1][ti].probability < level / 100:
-                return f"the first range given ({x:.0f} {r_unit}) on"
-            return f"{x:.0f} {r_unit}"
+                return f"below {level} % from the first range given ({x:.0f} {r_unit}) on"
+            return f"below {level} % from {x:.0f} {r_unit}"
 
-        target_lines.append(
-            f"{target_text(t, out)}: hit probability below 90 % from {at(90)}, below 50 % from {at(50)}"
-        )
+        target_lines.append(f"{target_text(t, out)}: hit probability {at(90)}, {at(50)}")
     foot = [
         f"hit % by Monte Carlo, shots added until each target's 95 % interval is at most {result.width * 100:g} "
         f"points wide (at most {result.max_shots:,} shots); seed {result.seed} at every range",
