@@ -332,3 +332,26 @@ def test_the_summary_says_a_level_never_reached_in_a_sentence_that_reads(coning)
     text = " ".join(coning("wez", "m118lr-175", "--range", "200,300", "--max-shots", "300", "--quiet").stdout.split())
     assert "from not within" not in text
     assert "hit probability not below 90 % at any range given, not below 50 % at any range given" in text
+
+
+@pytest.mark.parametrize(
+    "flags, line",
+    [
+        (["--only", "foo"], "--only: expected a list of mv, drag, wind-speed, wind-direction, range, precision,"),
+        (["--cant-sd", "90"], "--cant-sd: expected an SD from 0 to 30 deg, got 90"),
+        (["--zero-sd", "100mil"], "--zero-sd: expected an SD from 0 to 50 mil (172 MOA), got 100mil"),
+        (["--precision", "0.5", "--precision-sd", "0.15moa"], "--precision, --precision-sd: expected one of them"),
+    ],
+)
+def test_bad_error_flags_are_named_in_their_own_words(coning, flags, line):
+    """Review E, item 7: the --only names as the help spells them, the cant limit in degrees, and a group size
+    and an SD given together refused (the SD silently won)."""
+    p = coning("wez", "m118lr-175", "--range", "500", *flags)
+    assert p.returncode == 2 and "Traceback" not in p.stderr and len(p.stderr.strip().splitlines()) == 1
+    assert p.stderr.startswith("coning: error: " + line)
+
+
+def test_force_help_names_the_plot_file(coning):
+    for cmd in ("wez", "compare"):
+        text = " ".join(coning(cmd, "--help").stdout.split())
+        assert "Replace an existing --plot file." in text and "existing --out file" not in text

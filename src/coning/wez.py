@@ -241,11 +241,15 @@ def prepare(profile: Profile, distance: float, errors: Errors, targets, **correc
     return RangeProblem(mc=mc, errors=errors, bore=bore, drag_parameter=parameter)
 
 
+MAX_CANT_SD = math.radians(30)  # rad: a cant SD beyond this is not a shooter's cant
+MAX_ZERO_SD = 0.05  # rad (50 mil): a zero SD beyond this is not a zero error
+
+
 def check(profile: Profile, distance: float, errors: Errors, targets) -> None:
     M.check(distance, 1, errors.uncertainty, targets[0], profile)
     for t in targets:
         M.check(distance, 1, M.Uncertainty(), t, profile)
-    for name, v, most in (("cant", errors.cant, math.radians(30)), ("zero", errors.zero, 0.05)):
+    for name, v, most in (("cant", errors.cant, MAX_CANT_SD), ("zero", errors.zero, MAX_ZERO_SD)):
         if not (math.isfinite(v) and 0 <= v <= most):
             raise InputError(f"{name}: a standard deviation must be a finite number from 0 to {most:g} rad")
     if not -1.0 <= errors.correlation <= 1.0:

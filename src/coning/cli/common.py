@@ -498,6 +498,7 @@ OutOpt = Annotated[
     Optional[str], typer.Option("--out", "-o", help="Write to this file (atomically).", show_default=False)
 ]
 ForceOpt = Annotated[bool, typer.Option("--force", help="Replace an existing --out file.")]
+PlotForceOpt = Annotated[bool, typer.Option("--force", help="Replace an existing --plot file.")]
 
 # What a file's extension says it holds; an --out whose extension names another format is refused.
 EXTENSIONS = {

@@ -6,8 +6,8 @@ import typer
 
 from .common import (
     ColumnsOpt,
-    ForceOpt,
     FormatOpt,
+    PlotForceOpt,
     UnitsOpt,
     UsageProblem,
     emit,
@@ -50,7 +50,7 @@ def register(app, profile_app) -> None:
                 show_default=False,
             ),
         ] = None,
-        force: ForceOpt = False,
+        force: PlotForceOpt = False,
         units: UnitsOpt = None,
         fmt: FormatOpt = "table",
         columns: ColumnsOpt = None,

@@ -8,8 +8,8 @@ import typer
 from ..errors import InputError
 from .common import (
     ColumnsOpt,
-    ForceOpt,
     FormatOpt,
+    PlotForceOpt,
     ProfileArg,
     UnitsOpt,
     UsageProblem,
@@ -132,7 +132,8 @@ def parse_only(text: Optional[str]) -> Optional[set]:
     names = [t.strip().replace("-", "_") for t in text.split(",") if t.strip()]
     bad = [n for n in names if n not in ONLY]
     if not names or bad:
-        raise UsageProblem(f"--only: expected a list of {', '.join(ONLY)}, got {text!r}")
+        names_given = ", ".join(n.replace("_", "-") for n in ONLY)  # as the help spells them (wind-speed)
+        raise UsageProblem(f"--only: expected a list of {names_given}, got {text!r}")
     return {ONLY[n] for n in names}
 
 
@@ -143,6 +144,10 @@ def errors_from(raw: dict, prof, out, distance: float, group_shots: int, correla
     from .. import wez as W
     from .stats import _quantity, _uncertainty
 
+    if raw.get("precision_sd") is not None and raw.get("precision") is not None:
+        raise UsageProblem(
+            "--precision, --precision-sd: expected one of them, a group size (--precision) or an SD (--precision-sd)"
+        )
     sources = {}
     given = {k: raw[k] for k in DEFAULTS}
     for k, (default, _) in DEFAULTS.items():
@@ -180,11 +185,20 @@ def errors_from(raw: dict, prof, out, distance: float, group_shots: int, correla
     except InputError as exc:
         raise UsageProblem(f"--group-shots: {str(exc).partition(': ')[2]}") from None
     cant = _quantity(given["cant_sd"], "angle", "deg", "--cant-sd")
+    if not (math.isfinite(cant) and 0 <= cant <= W.MAX_CANT_SD):  # said in degrees, the flag's unit
+        raise UsageProblem(
+            f"--cant-sd: expected an SD from 0 to {math.degrees(W.MAX_CANT_SD):.0f} deg, got {given['cant_sd']}"
+        )
     group = (es, group_shots)
     if raw.get("precision_sd") is not None:
         precision = _angle(raw["precision_sd"], prof, out, "--precision-sd")
         sources["aim"], group = "--precision-sd", None
     zero = _angle(given["zero_sd"], prof, out, "--zero-sd") if given["zero_sd"] else precision / math.sqrt(5)
+    if raw["zero_sd"] is not None and not (math.isfinite(zero) and 0 <= zero <= W.MAX_ZERO_SD):
+        raise UsageProblem(
+            f"--zero-sd: expected an SD from 0 to {W.MAX_ZERO_SD / U.MIL:.0f} mil "
+            f"({W.MAX_ZERO_SD / U.MOA:.0f} MOA), got {given['zero_sd']}"
+        )
     if raw["zero_sd"] is None:
         sources["zero"] = "default (precision SD / sqrt 5)"
     truing_mv, truing_drag = raw["mv_sd"] is None, raw["bc_sd"] is None
@@ -302,7 +316,7 @@ def register(app, profile_app) -> None:
                 show_default=False,
             ),
         ] = None,
-        force: ForceOpt = False,
+        force: PlotForceOpt = False,
         units: UnitsOpt = None,
         fmt: FormatOpt = "table",
         columns: ColumnsOpt = None,
