@@ -314,6 +314,8 @@ def test_knots_say_nothing_of_the_drag_at_or_above_the_top_knot():
     assert "drag" not in above and "rho" not in above and above["drag_beyond"] == (1.35, 1.2)
     assert above["mv"] == pytest.approx(3.0)
     assert "drag" not in from_truing(knots, 1.2)  # at the top knot too
+    top = Truing(drag_scale=curve, covariance_parameters=("drag_scale@1.20",), covariance=((0.01**2,),))
+    assert from_truing(top, 1.35)["drag_parameter"] == "drag_scale@1.20"  # a parameter at the top knot itself
     glob = Truing(drag_scale=curve, covariance_parameters=("drag_scale",), covariance=((0.01**2,),))
     assert from_truing(glob, 1.35)["drag"] == pytest.approx(0.01)  # a global scale covers every Mach
 

@@ -145,9 +145,9 @@ def from_truing(truing: Truing | None, mach: float) -> dict:
     """What a fit's covariance (or, without one, its standard errors and correlation) says of the MV (m/s) and the drag (relative SD of the drag, at ``mach``):
     {"mv": sd, "drag": sd, "rho": correlation of the MV and drag errors, "drag_parameter": name}; empty
     without one. The drag is the whole-curve multiplier "drag_scale" or else the "drag_scale@M" knot nearest
-    the Mach flown at the target; its SD is relative to the trued scale there. Knots only and a Mach at or
-    above the curve's top knot (where the fit holds k = 1): no "drag" but "drag_beyond" = (Mach, top knot's
-    Mach), the covariance saying nothing of the drag there."""
+    the Mach flown at the target; its SD is relative to the trued scale there. Knots only, none at the curve's
+    top knot, and a Mach at or above it (where the fit holds k = 1): no "drag" but "drag_beyond" = (Mach, top
+    knot's Mach), the covariance saying nothing of the drag there."""
     if truing is None:
         return {}
     if truing.covariance_parameters:
@@ -172,9 +172,11 @@ def from_truing(truing: Truing | None, mach: float) -> dict:
     if j is None:
         knots = [(float(n.split("@")[1]), k) for k, n in enumerate(names) if n.startswith("drag_scale@")]
         top_mach = max(m for m, _ in truing.drag_scale) if truing.drag_scale else None
-        if knots and top_mach is not None and mach >= top_mach:
+        top_fitted = top_mach is not None and any(abs(m - top_mach) < 1e-9 for m, _ in knots)
+        if knots and top_mach is not None and mach >= top_mach and not top_fitted:
             # At and above the curve's top knot the fit holds k = 1 (truing.drag_scale): no knot's variance
-            # is the drag's there, and without a global "drag_scale" the covariance says nothing of it.
+            # is the drag's there, and without a global "drag_scale" (or a parameter at the top knot itself)
+            # the covariance says nothing of it.
             out["drag_beyond"] = (mach, top_mach)
         elif knots:
             j = min(knots, key=lambda mk: abs(mk[0] - mach))[1]
