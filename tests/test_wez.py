@@ -294,3 +294,66 @@ def test_a_fit_s_drag_sd_is_relative_to_its_own_parameter():
     assert from_truing(both, 0.9)["drag"] == pytest.approx(0.01 / s)
     knot = Truing(drag_scale=curve, covariance_parameters=("drag_scale@0.90",), covariance=((0.02**2,),))
     assert from_truing(knot, 0.9)["drag"] == pytest.approx(0.02 / k)
+
+
+def test_knots_say_nothing_of_the_drag_at_or_above_the_top_knot():
+    """Review E, item 3: the fit holds k = 1 from the curve's top knot up, so without a global "drag_scale"
+    a target flown there takes the default drag SD (and says so), not the nearest knot's."""
+    from coning.model import Truing
+    from coning.wez import from_truing
+
+    curve = ((0.9, 1.08), (1.1, 1.03), (1.2, 1.0))
+    knots = Truing(
+        drag_scale=curve,
+        covariance_parameters=("muzzle_velocity", "drag_scale@0.90", "drag_scale@1.10"),
+        covariance=((9.0, 0.0, 0.0), (0.0, 0.02**2, 0.0), (0.0, 0.0, 0.03**2)),
+    )
+    below = from_truing(knots, 1.12)
+    assert below["drag_parameter"] == "drag_scale@1.10" and below["drag"] == pytest.approx(0.03 / 1.03)
+    above = from_truing(knots, 1.35)
+    assert "drag" not in above and "rho" not in above and above["drag_beyond"] == (1.35, 1.2)
+    assert above["mv"] == pytest.approx(3.0)
+    assert "drag" not in from_truing(knots, 1.2)  # at the top knot too
+    top = Truing(drag_scale=curve, covariance_parameters=("drag_scale@1.20",), covariance=((0.01**2,),))
+    assert from_truing(top, 1.35)["drag_parameter"] == "drag_scale@1.20"  # a parameter at the top knot itself
+    glob = Truing(drag_scale=curve, covariance_parameters=("drag_scale",), covariance=((0.01**2,),))
+    assert from_truing(glob, 1.35)["drag"] == pytest.approx(0.01)  # a global scale covers every Mach
+
+
+def test_a_range_sd_over_its_limit_is_refused_before_solving(coning):
+    """Review E, item 4: the limit is checked first, not answered by the range the SD would have flown to."""
+    p = coning("wez", "m118lr-175", "--range", "800", "--range-sd", "1000yd")
+    assert p.returncode == 2 and "Traceback" not in p.stderr
+    assert p.stderr.strip().splitlines() == [
+        "coning: error: --range-sd: an SD over 20 % of the range is not a range estimate"
+    ]
+
+
+def test_the_summary_says_a_level_never_reached_in_a_sentence_that_reads(coning):
+    """Review E, item 7: not "below 50 % from not within these ranges"."""
+    text = " ".join(coning("wez", "m118lr-175", "--range", "200,300", "--max-shots", "300", "--quiet").stdout.split())
+    assert "from not within" not in text
+    assert "hit probability not below 90 % at any range given, not below 50 % at any range given" in text
+
+
+@pytest.mark.parametrize(
+    "flags, line",
+    [
+        (["--only", "foo"], "--only: expected a list of mv, drag, wind-speed, wind-direction, range, precision,"),
+        (["--cant-sd", "90"], "--cant-sd: expected an SD from 0 to 30 deg, got 90"),
+        (["--zero-sd", "100mil"], "--zero-sd: expected an SD from 0 to 50 mil (172 MOA), got 100mil"),
+        (["--precision", "0.5", "--precision-sd", "0.15moa"], "--precision, --precision-sd: expected one of them"),
+    ],
+)
+def test_bad_error_flags_are_named_in_their_own_words(coning, flags, line):
+    """Review E, item 7: the --only names as the help spells them, the cant limit in degrees, and a group size
+    and an SD given together refused (the SD silently won)."""
+    p = coning("wez", "m118lr-175", "--range", "500", *flags)
+    assert p.returncode == 2 and "Traceback" not in p.stderr and len(p.stderr.strip().splitlines()) == 1
+    assert p.stderr.startswith("coning: error: " + line)
+
+
+def test_force_help_names_the_plot_file(coning):
+    for cmd in ("wez", "compare"):
+        text = " ".join(coning(cmd, "--help").stdout.split())
+        assert "Replace an existing --plot file." in text and "existing --out file" not in text

@@ -145,7 +145,9 @@ def from_truing(truing: Truing | None, mach: float) -> dict:
     """What a fit's covariance (or, without one, its standard errors and correlation) says of the MV (m/s) and the drag (relative SD of the drag, at ``mach``):
     {"mv": sd, "drag": sd, "rho": correlation of the MV and drag errors, "drag_parameter": name}; empty
     without one. The drag is the whole-curve multiplier "drag_scale" or else the "drag_scale@M" knot nearest
-    the Mach flown at the target; its SD is relative to the trued scale there."""
+    the Mach flown at the target; its SD is relative to the trued scale there. Knots only, none at the curve's
+    top knot, and a Mach at or above it (where the fit holds k = 1): no "drag" but "drag_beyond" = (Mach, top
+    knot's Mach), the covariance saying nothing of the drag there."""
     if truing is None:
         return {}
     if truing.covariance_parameters:
@@ -169,7 +171,14 @@ def from_truing(truing: Truing | None, mach: float) -> dict:
     j = names.index("drag_scale") if "drag_scale" in names else None
     if j is None:
         knots = [(float(n.split("@")[1]), k) for k, n in enumerate(names) if n.startswith("drag_scale@")]
-        if knots:
+        top_mach = max(m for m, _ in truing.drag_scale) if truing.drag_scale else None
+        top_fitted = top_mach is not None and any(abs(m - top_mach) < 1e-9 for m, _ in knots)
+        if knots and top_mach is not None and mach >= top_mach and not top_fitted:
+            # At and above the curve's top knot the fit holds k = 1 (truing.drag_scale): no knot's variance
+            # is the drag's there, and without a global "drag_scale" (or a parameter at the top knot itself)
+            # the covariance says nothing of it.
+            out["drag_beyond"] = (mach, top_mach)
+        elif knots:
             j = min(knots, key=lambda mk: abs(mk[0] - mach))[1]
     if j is not None and cov[j, j] > 0:
         # The relative drag SD: the trued curve is s k(M) with s the global scale (the factor at the top knot,
@@ -202,6 +211,9 @@ def prepare(profile: Profile, distance: float, errors: Errors, targets, **correc
     """The Monte Carlo problem at ``distance`` (``montecarlo.prepare``) with the errors resolved there: a
     trued profile's covariance replaces the MV and drag SDs where ``errors`` asks for it."""
     unc = errors.uncertainty
+    # the SD limits first: M.prepare solves out to a few range SDs beyond the target, so an SD beyond its limit
+    # would otherwise be answered by a range not reached instead of by the limit it breaks
+    check(profile, distance, errors, targets)
     mc = M.prepare(profile, distance, unc, targets[0], **corrections)
     cov = from_truing(profile.truing, mc.nominal.mach)
     sources = dict(errors.sources)
@@ -214,6 +226,12 @@ def prepare(profile: Profile, distance: float, errors: Errors, targets, **correc
         unc = replace(unc, bc=cov["drag"])
         sources["bc"] = f"{cov['label']} {cov['drag_parameter']}"
         parameter = cov["drag_parameter"]
+    elif errors.truing_drag and "drag_beyond" in cov:
+        at, top = cov["drag_beyond"]
+        sources["bc"] = (
+            f"{sources.get('bc', 'default')} (Mach {at:.2f} at the target is at or above the trued curve's top "
+            f"knot, Mach {top:.2f}, where the fit holds it at 1: {cov['label']} says nothing of the drag there)"
+        )
     if errors.truing_mv and errors.truing_drag and "rho" in cov:
         rho = -cov["rho"]  # a larger drag is a smaller BC
         sources["correlation"] = cov["label"]
@@ -225,11 +243,15 @@ def prepare(profile: Profile, distance: float, errors: Errors, targets, **correc
     return RangeProblem(mc=mc, errors=errors, bore=bore, drag_parameter=parameter)
 
 
+MAX_CANT_SD = math.radians(30)  # rad: a cant SD beyond this is not a shooter's cant
+MAX_ZERO_SD = 0.05  # rad (50 mil): a zero SD beyond this is not a zero error
+
+
 def check(profile: Profile, distance: float, errors: Errors, targets) -> None:
     M.check(distance, 1, errors.uncertainty, targets[0], profile)
     for t in targets:
         M.check(distance, 1, M.Uncertainty(), t, profile)
-    for name, v, most in (("cant", errors.cant, math.radians(30)), ("zero", errors.zero, 0.05)):
+    for name, v, most in (("cant", errors.cant, MAX_CANT_SD), ("zero", errors.zero, MAX_ZERO_SD)):
         if not (math.isfinite(v) and 0 <= v <= most):
             raise InputError(f"{name}: a standard deviation must be a finite number from 0 to {most:g} rad")
     if not -1.0 <= errors.correlation <= 1.0:

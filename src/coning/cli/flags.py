@@ -44,7 +44,7 @@ HINTS = {
 VIEW_HINTS = {
     "verbose": "-v/--verbose",
     "chrono_fit": "`coning true fit PROFILE --chrono-file {source}`",
-    "compare_wind": "`coning table` with --wind {speed} --wind-from 9oclock",
+    "compare_wind": "`coning table`'s windage with --wind {speed} --wind-from 9oclock less its windage with --wind 0",
     "jump_wind": "give a crosswind to compute the jump, e.g. --wind 10 --wind-from 9oclock",
     "jump_method": "[corrections] jump_method, --jump-method",
     "mc_wind_from": "--wind-from, or [wind] from, sets it",
@@ -61,6 +61,7 @@ VIEW_HINTS = {
     "truing_uncertainty": "`coning table --truing-uncertainty` carries them to every range",
     "bc_sd": " (--bc-sd)",
     "wind_fly": "fly it with --wind {speed:.1f} --wind-from {bearing:.0f}deg ({clock})",
+    "wind_unflyable": "a {speed:.1f} {unit} wind is beyond what --wind takes (at most {top:.0f} {unit})",
     "card_ranges": "at --range",
     "card_winds": "--wind 0, and --wind W --wind-from 9oclock / 3oclock",
     "zero_check": "check: coning table --zero {zero:.1f}{unit}",

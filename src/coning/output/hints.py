@@ -13,7 +13,7 @@ from .. import units as U
 PLAIN = {
     "verbose": "verbose",
     "chrono_fit": "`coning true fit` of the profile with these velocities",
-    "compare_wind": "`coning table` with a {speed} wind from 9 o'clock",
+    "compare_wind": "`coning table`'s windage with a {speed} wind from 9 o'clock less its windage with no wind",
     "jump_wind": "give a crosswind to compute the jump",
     "jump_method": "[corrections] jump_method",
     "mc_wind_from": "[wind] from sets it",
@@ -29,6 +29,7 @@ PLAIN = {
     "truing_uncertainty": "`coning table` with the truing uncertainty carries them to every range",
     "bc_sd": "",
     "wind_fly": "fly it with a {speed:.1f} wind from {bearing:.0f}deg ({clock})",
+    "wind_unflyable": "a {speed:.1f} {unit} wind is beyond the most a profile's wind takes ({top:.0f} {unit})",
     "card_ranges": "at the ranges given",
     "card_winds": "no wind, and each wind from 9 and from 3 o'clock",
     "zero_check": "check: `coning table` zeroed at {zero:.1f} {unit}",
