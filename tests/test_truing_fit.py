@@ -214,6 +214,57 @@ def test_chrono_write_keeps_the_mv_and_never_overwrites_without_force(tmp_path):
     assert code == 2 and "--force" in err and mine.read_text(encoding="utf-8") == before
 
 
+def _metric_copy(tmp_path, name="mine") -> Path:
+    _, text = P.read_text("6.5cm-140-eldm")
+    assert "[table]" not in text
+    text += '\n[table]\nunits = "metric"\n'
+    mine = tmp_path / f"{name}.toml"
+    mine.write_text(text, encoding="utf-8")
+    assert P.load(str(mine)).table.units == "metric"
+    return mine
+
+
+def test_a_reading_outside_the_profiles_velocity_bounds_is_refused_naming_its_row(tmp_path):
+    """2700 and 27000 read as m/s (a metric profile): beyond what coning models (profile.BOUNDS, 2000 m/s),
+    refused at the first such row, and nothing is written into the profile."""
+    mine = _metric_copy(tmp_path)
+    before = mine.read_text(encoding="utf-8")
+    big = tmp_path / "big.csv"
+    big.write_text("velocity\n2700\n27000\n", encoding="utf-8")
+    code, out, err = run("chrono", "import", big, "--write", mine)
+    assert code == 2 and err.count("\n") == 1 and "Traceback" not in err
+    assert "big.csv:2: velocity: '2700' (read as m/s)" in err and "30 to 2000 m/s" in err
+    assert mine.read_text(encoding="utf-8") == before
+    lo, hi, _ = P.BOUNDS["rifle.muzzle_velocity"]
+    assert C._plausible(hi, "x", "x", None) == hi and C._plausible(lo, "x", "x", None) == lo
+    # a Labradar row: the same bounds, the row and the column named
+    text = (DATA / "labradar-sr0007.csv").read_text(encoding="utf-8")
+    lines = text.splitlines()
+    k = next(i for i, line in enumerate(lines) if line.lower().startswith("shot id")) + 1
+    cells = lines[k].split(",")
+    cells[1] = "27000"
+    lines[k] = ",".join(cells)
+    lab = tmp_path / "lab.csv"
+    lab.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    code, _, err = run("chrono", "import", lab)
+    assert code == 2 and f"lab.csv:{k + 1}: V0: '27000'" in err and err.count("\n") == 1
+
+
+def test_chrono_write_refuses_a_muzzle_velocity_fit_stopped_at_its_bound(tmp_path):
+    """1800 m/s is a velocity coning models, but 2.2 times the profile's 2710 ft/s (826 m/s): the MV fit stops at its bound
+    (150 %), which is no measurement: refused, the profile unchanged; the statistics alone still print."""
+    mine = _metric_copy(tmp_path)
+    before = mine.read_text(encoding="utf-8")
+    fast = tmp_path / "fast.csv"
+    fast.write_text("velocity\n1800\n1820\n", encoding="utf-8")
+    code, _, err = run("chrono", "import", fast, "--write", mine)
+    assert code == 2 and err.count("\n") == 1 and "Traceback" not in err
+    assert "fast.csv" in err and "stopped at its bound" in err and "nothing written" in err
+    assert mine.read_text(encoding="utf-8") == before
+    code, out, err = run("chrono", "import", fast, "--units", "metric", "-f", "json")
+    assert code == 0 and json.loads(out)["distances"][0]["mean_mps"] == 1810.0
+
+
 def test_a_labradar_track_feeds_the_drag_to_true_fit():
     """0-50 yd of Doppler track: the global drag scale to a few percent, the MV to the mean's SE."""
     code, out, err = run("true", "fit", "6.5cm-140-eldm", "--chrono-file", DATA / "labradar-sr0007.csv", "-f", "json")

@@ -52,7 +52,7 @@ def register(app, profile_app) -> None:
         """
         from .. import truing as T
         from .. import units as U
-        from ..errors import InputError
+        from ..errors import InputError, SolverError
         from ..output import chrono_view as V
         from ..truing import chrono as C
         from .truing import _check_write_first, _date, _read, _write
@@ -93,6 +93,13 @@ def register(app, profile_app) -> None:
             obs = T.Chrono(first.distance, first.mean, se, given, f"{out('range', first.distance):g}")
             settings = T.Settings(system=out)
             res = T.true_mv(prof, obs, settings)
+            stopped = next((p for p in res.parameters if p.status == "at bound"), None)
+            if stopped is not None:  # the bound is no measurement: never written into the profile
+                raise SolverError(
+                    f"--write {write}: nothing written: {file}'s mean {out('velocity', first.mean):.1f} {vu} at "
+                    f"{out('range', first.distance):g} {out.unit('range')}: the muzzle velocity {stopped.note} "
+                    f"(check the file's velocities and their unit, and {write}'s rifle.muzzle_velocity)"
+                )
             mv_se = res.se("muzzle_velocity")
             t = T.record(
                 prof,

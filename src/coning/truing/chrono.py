@@ -102,6 +102,20 @@ def _number(text: str, where: str, decimal_comma: bool) -> float:
     return v
 
 
+def _plausible(v: float, where: str, raw: str, read_as: str | None) -> float:
+    """``v`` (m/s) if inside the profile's muzzle-velocity bounds (``profile.BOUNDS``: what coning models, the one
+    source of those limits), else an error naming the row: a reading outside is a typo or the wrong unit."""
+    from ..profile import BOUNDS
+
+    lo, hi, text = BOUNDS["rifle.muzzle_velocity"]
+    if not lo <= v <= hi:
+        raise InputError(
+            f"{where}: {raw!r}{f' (read as {read_as})' if read_as else ''} is outside the velocities coning models, {text}: "
+            "expected a bullet's velocity in that range"
+        )
+    return v
+
+
 def _separator(lines: list[str]) -> tuple[str, list[str]]:
     if lines and lines[0].strip().lower().startswith("sep="):
         return (lines[0].strip()[4:5] or ","), lines[1:]
@@ -115,21 +129,23 @@ def read(text: str, source: str, system: U.System, distance: float = 0.0) -> Ser
         raise InputError(f"{source}: over {MAX_FILE // 1_000_000} MB: not a chronograph file")
     text = text.lstrip("\ufeff")
     lines = text.splitlines()
+    first = len(lines)
     sep, lines = _separator(lines)
+    first = 1 + first - len(lines)  # the file's line number of the first row (after a "sep=" line)
     rows = list(csv.reader(io.StringIO("\n".join(lines)), delimiter=sep))
     if any(r and r[0].strip().lower() in ("device id", "shot id") for r in rows):
-        return _labradar(rows, source, sep == ";")
-    return _plain(rows, source, system, distance)
+        return _labradar(rows, source, sep == ";", first)
+    return _plain(rows, source, system, distance, first)
 
 
-def _labradar(rows: list[list[str]], source: str, decimal_comma: bool) -> Series:
+def _labradar(rows: list[list[str]], source: str, decimal_comma: bool, first: int = 1) -> Series:
     device: dict = {}
     stats: dict = {}
     header = None
     shots = []
     v_unit = None
     d_unit = None
-    for n, cells in enumerate(rows, start=1):
+    for n, cells in enumerate(rows, start=first):
         cells = [c.strip() for c in cells]
         if not any(cells):
             continue
@@ -192,7 +208,8 @@ def _labradar(rows: list[list[str]], source: str, decimal_comma: bool) -> Series
             v = _number(raw, f"{source}:{n}: {header[k].upper()}", decimal_comma)
             if v < 0:
                 raise InputError(f"{source}:{n}: {header[k].upper()}: a negative velocity, {raw!r}")
-            row.append(U.parse(f"{v} {v_unit}", "velocity") if v > 0 else None)
+            where = f"{source}:{n}: {header[k].upper()}"
+            row.append(_plausible(U.parse(f"{v} {v_unit}", "velocity"), where, raw, v_unit) if v > 0 else None)
         out.append(tuple(row))
     if not any(v is not None for s in out for v in s):
         raise InputError(f"{source}: no shot has a velocity (every track lost)")
@@ -213,11 +230,11 @@ def _unit_of(header: str) -> tuple[str, str | None]:
     return name, unit
 
 
-def _plain(rows: list[list[str]], source: str, system: U.System, distance: float) -> Series:
+def _plain(rows: list[list[str]], source: str, system: U.System, distance: float, first: int = 1) -> Series:
     cols: list[tuple[str, str | None]] | None = None
     data: list[tuple[float, float]] = []
     lost = []
-    for n, cells in enumerate(rows, start=1):
+    for n, cells in enumerate(rows, start=first):
         cells = [c.strip() for c in cells]
         if not any(cells) or cells[0].startswith("#"):
             continue
@@ -254,6 +271,8 @@ def _plain(rows: list[list[str]], source: str, system: U.System, distance: float
         if v == 0:
             lost.append(d)
             continue
+        read_as = unit if unit is not None else (system.unit("velocity") if U.bare_number(raw) is not None else None)
+        _plausible(v, f"{where}: velocity", raw, read_as)
         data.append((d, v))
     if not data:
         raise InputError(f"{source}: no velocities (expected distance,velocity or velocity rows)")
