@@ -270,3 +270,25 @@ def test_an_a7p_import_too_large_a_device_or_a_folder_is_refused_unread(coning, 
     for path, says in cases:
         _one_line_refusal(coning("profile", "import", path, "--out", out), says)
     assert not out.exists()
+
+
+# --- review: a [truing] muzzle_velocity_sd bounded in the parser, named by its key ---------------------------
+
+
+@pytest.mark.parametrize("command", [["wez", "--range", "500yd"], ["montecarlo", "--range", "500yd"], ["table"]])
+def test_an_absurd_truing_mv_sd_is_named_by_its_key_not_a_flag(coning, tmp_path, command):
+    """Over 10 % of the MV (constants.MAX_MV_SD_FRACTION, the Monte Carlo's limit too): the profile's key is
+    named, never --mv-sd (not given); 10 % itself is still a spread."""
+    from coning import constants
+
+    assert constants.MAX_MV_SD_FRACTION == 0.1
+    good = BAND_PROFILE.replace(
+        'bc_bands = [{ bc = 0.462, above = "2600 ft/s" }, { bc = 0.447 }, { bc = 0.424 }]', "bc = 0.462"
+    )
+    assert good != BAND_PROFILE
+    path = tmp_path / "sd.toml"
+    path.write_text(good + '\n[truing]\nmethod = "mv"\nmuzzle_velocity_sd = "266 ft/s"\n', encoding="utf-8")
+    err = _one_line_refusal(coning(*command, path), f"{path}: truing.muzzle_velocity_sd: '266 ft/s' is over 10 %")
+    assert "--mv-sd" not in err
+    path.write_text(good + '\n[truing]\nmethod = "mv"\nmuzzle_velocity_sd = "265 ft/s"\n', encoding="utf-8")
+    assert coning("profile", "validate", path).returncode == 0

@@ -70,3 +70,10 @@ TWIST_EFFICIENCY = 0.002567  # e of paper Eq 93: the paper's single data point (
 # simulating 400,000 groups of each size (standard error 0.0015; tests/test_wez.py re-simulates them). A
 # group size quoted by a shooter is an extreme spread, most often of five shots (docs/wez.md).
 GROUP_ES_PER_SD = {3: 2.408, 5: 3.067, 10: 3.813}
+
+# --- muzzle-velocity spread ---------------------------------------------------------------------
+# The largest shot-to-shot SD of the muzzle velocity coning takes, as a fraction of the muzzle velocity: match
+# ammunition strings an SD of 0.3 to 1 %, poor surplus 2 to 3 % (Litz, *Accuracy and Precision for Long Range
+# Shooting*, ch. 3); over 10 % is a mistyped value (a unit, a decimal point), not a spread. The one limit of a
+# profile's [truing] muzzle_velocity_sd and of the Monte Carlo's MV SD.
+MAX_MV_SD_FRACTION = 0.1

@@ -45,6 +45,7 @@ from . import jump as _jump
 from . import solution as _sol
 from . import table as _table
 from . import trajectory as _traj
+from .constants import MAX_MV_SD_FRACTION
 from .errors import InputError
 from .model import Profile
 from .notes import Note
@@ -146,8 +147,11 @@ def check(distance: float, shots: int, unc: Uncertainty, target: Target, profile
             raise InputError.about(name, f"{len(sds)} zone SDs for {len(profile.wind.zones)} wind zones")
         if not all(v is None or (math.isfinite(v) and v >= 0) for v in sds):
             raise InputError.about(name, "a zone's standard deviation must be a finite number >= 0")
-    if unc.muzzle_velocity > 0.1 * profile.rifle.muzzle_velocity:
-        raise InputError.about("muzzle_velocity", "an SD over 10 % of the muzzle velocity is not a velocity spread")
+    if unc.muzzle_velocity > MAX_MV_SD_FRACTION * profile.rifle.muzzle_velocity:
+        raise InputError.about(
+            "muzzle_velocity",
+            f"an SD over {MAX_MV_SD_FRACTION * 100:g} % of the muzzle velocity is not a velocity spread",
+        )
     if unc.bc > 0.15:
         raise InputError.about("bc", "an SD over 15 % of the BC is not a BC uncertainty")
     if unc.range > 0.2 * distance:

@@ -19,6 +19,7 @@ from . import memo as _memo
 from . import powder as _powder
 from . import units as U
 from .atmosphere import Air, asm_to_icao_bc, from_density_altitude, icao, speed_of_sound, station_pressure
+from .constants import MAX_MV_SD_FRACTION
 from .drag import STANDARD_MODELS, bc_si
 from .errors import InputError, ProfileError  # noqa: F401 (re-exported)
 from .inputs import twist_text  # noqa: F401 (re-exported)
@@ -916,6 +917,13 @@ def _truing(r: _Reader, t: dict, rifle: Rifle | None) -> Truing | None:
                 errors[key] = v
     names, matrix = _covariance(r, t.get("covariance", {}))
     string_sd = r.quantity(t, "muzzle_velocity_sd", "truing.", "velocity", sign="non-negative")
+    reference = mv if mv is not None else (rifle.muzzle_velocity if rifle is not None else None)
+    if string_sd is not None and reference is not None and string_sd > MAX_MV_SD_FRACTION * reference:
+        r.problem(
+            "truing.muzzle_velocity_sd",
+            f"{t['muzzle_velocity_sd']!r} is over {MAX_MV_SD_FRACTION * 100:g} % of the muzzle velocity "
+            f'({_both(reference, "velocity")}): not a shot-to-shot spread (expected an SD such as "10 ft/s")',
+        )
     if len(r.problems) > before:
         return None
     return Truing(
