@@ -347,3 +347,32 @@ def test_validate_bad_toml_and_missing_file(coning, tmp_path):
     assert p.returncode == 2
     lines = p.stderr.splitlines()
     assert lines[0].startswith(f"{broken}: invalid TOML") and lines[1] == f"{tmp_path / 'missing.toml'}: no such file"
+
+
+BLANK = [
+    *("--set", "bullet.weight=168 gr", "--set", "bullet.diameter=0.308 in", "--set", "bullet.drag_model=G7"),
+    *("--set", "bullet.bc=0.218", "--set", "rifle.muzzle_velocity=2700 ft/s", "--set", "rifle.twist=10 in"),
+]
+
+
+def _new(coning, name, *more):
+    """A profile from `profile new`'s blank template (no wind.from, no sight height or zero range)."""
+    p = coning("profile", "new", name, *BLANK, *more)
+    assert p.returncode == 0, p.stderr
+    return p
+
+
+def test_a_wind_speed_flag_without_a_direction_names_the_flag_not_the_file(coning, tmp_path):
+    _new(coning, "p1")
+    text = (tmp_path / "config" / "coning" / "profiles" / "p1.toml").read_text(encoding="utf-8")
+    assert "from" not in tomllib.loads(text)["wind"]
+    p = coning("table", "p1", "--wind", "10")
+    assert p.returncode == 2 and p.stderr.count("\n") == 1, p.stderr
+    assert p.stderr.startswith("coning: error: --wind: '10 mph': a wind speed needs its direction"), p.stderr
+    assert "p1.toml" not in p.stderr and "--wind-from" in p.stderr
+    assert coning("table", "p1", "--wind", "10", "--wind-from", "9oclock").returncode == 0
+    # the speed in the file: the file's key is named
+    (tmp_path / "w.toml").write_text(text.replace('speed = "0 mph"', 'speed = "10 mph"'), encoding="utf-8")
+    assert 'speed = "10 mph"' in (tmp_path / "w.toml").read_text(encoding="utf-8")
+    p = coning("table", tmp_path / "w.toml")
+    assert p.returncode == 2 and "w.toml: wind.from: missing" in p.stderr, p.stderr

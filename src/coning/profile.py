@@ -813,9 +813,13 @@ def _wind(r: _Reader, w, bare: tuple[str, str], defaults: list[str]) -> Wind:
             direction = U.parse_direction(w["from"], quote="" if "wind.from" in r.origins else '"')
         except U.UnitError as exc:
             r.problem("wind.from", str(exc))
+    elif speed and "wind.speed" in r.origins:  # the speed a flag's: named by its origin, the CLI adds its own flag
+        r.problem(
+            "wind.speed",
+            Said(f"{w['speed']!r}: a wind speed needs its direction, and the profile has no wind.from", "wind_from"),
+        )
     elif speed:
-        hint = "wind_from" if "wind.speed" in r.origins else None  # given as a flag: the CLI names its own
-        r.problem("wind.from", Said('missing: a wind speed needs a direction, e.g. from = "9 oclock"', hint))
+        r.problem("wind.from", 'missing: a wind speed needs a direction, e.g. from = "9 oclock"')
     zones, sds = _wind_zones(r, w.get("zones"), bare) if "zones" in w else ((), ())
     wind = Wind(
         speed=speed or 0.0,

@@ -72,7 +72,7 @@ TRUING_ASIDE = "--no-truing ignores it; `coning true clear` removes it"
 # what a library sentence's ``Said.hint`` adds (the values fill it), in the words of the command line
 SAID = {
     "azimuth": " (or --azimuth)",
-    "wind_from": " (or --wind-from 9oclock)",
+    "wind_from": ": give it with --wind-from, e.g. --wind-from 9oclock",
     "keep_aero": ", or --keep-aero keeps them",
     "keep_truing": "; --keep-truing keeps it",
     "set_key": ": --set '{key}={example}'",
