@@ -100,6 +100,25 @@ def test_export_then_decode(run, tmp_path):
     assert code == 2 and "file exists; add --force" in err
 
 
+def test_export_of_a_blank_template_profile_writes_the_conventional_sight_height_and_zero(run, tmp_path):
+    """`profile new` writes no sight height nor zero range; every command flies 1.5 in and 100 yd (issue 20),
+    and so does the export, saying so."""
+    sets = ["bullet.weight=168 gr", "bullet.diameter=0.308 in", "bullet.drag_model=G7", "bullet.bc=0.218"]
+    sets += ["rifle.muzzle_velocity=2700 ft/s", "rifle.twist=10 in"]
+    code, _, err = run("profile", "new", "p1", *[a for s_ in sets for a in ("--set", s_)])
+    assert code == 0, err
+    written = tomllib.loads((tmp_path / "config" / "coning" / "profiles" / "p1.toml").read_text(encoding="utf-8"))
+    assert "sight_height" not in written["rifle"] and "zero_range" not in written["rifle"]
+    code, _, err = run("profile", "export", "p1", "--out", "p1.a7p")
+    assert code == 0, err
+    assert "rifle.sight_height: not in the profile; written as coning flies it, the conventional '1.5 in'" in err
+    assert "rifle.zero_range: not in the profile; written as coning flies it, the conventional '100 yd'" in err
+    p = a7p.decode((tmp_path / "p1.a7p").read_bytes())
+    assert p.sc_height == 38  # 1.5 in = 38.1 mm, the format's step 1 mm
+    assert p.distances[p.c_zero_distance_idx] == 9144  # 100 yd = 91.44 m, in cm
+    assert p.twist_dir == 0  # right
+
+
 def test_import_export_keeps_the_values_this_coning_reads(run, hand, tmp_path):
     assert run("profile", "import", hand, "mine")[0] == 0
     out = tmp_path / "again.a7p"

@@ -597,7 +597,7 @@ def from_profile_dict(data: dict) -> tuple[A7pProfile, list[str]]:
     return e.profile, list(e.notes)
 
 
-def export(data: dict, truing: Truing | None) -> Export:
+def export(data: dict, truing: Truing | None, conventional: dict[str, tuple[str, str]] | None = None) -> Export:
     """The a7p profile for a TOML profile table, notes on what the format could not carry, and the keys
     among them that change the holds.
 
@@ -609,10 +609,19 @@ def export(data: dict, truing: Truing | None) -> Export:
     50 m, with the zero range added; the device switches are four unused presets; coefficient rows run
     from the highest velocity (or Mach) down. The zero atmosphere is [zero] if the profile has one, else
     [atmosphere] (coning zeroes there without [zero]), else the ICAO standard.
+
+    ``conventional``: the [rifle] keys the profile leaves out and the parser fills with their conventional
+    values (``"rifle.sight_height": ("1.5 in", why)``, ``profile.RIFLE_DEFAULTS``): written as every command
+    flies them, each with a note.
     """
     notes: list[str] = []
     b = data.get("bullet") if isinstance(data.get("bullet"), dict) else {}
     rf = data.get("rifle") if isinstance(data.get("rifle"), dict) else {}
+    for key, (value, why) in (conventional or {}).items():
+        name = key.removeprefix("rifle.")
+        if name not in rf:
+            rf = {**rf, name: value}
+            notes.append(f"{key}: not in the profile; written as coning flies it, the conventional {value!r} ({why})")
     z = data.get("zero") if isinstance(data.get("zero"), dict) else None
     at = data.get("atmosphere") if isinstance(data.get("atmosphere"), dict) else {}
     p = A7pProfile()

@@ -106,7 +106,8 @@ def register(app, profile_app) -> None:
         check_extension(out, fmt)
         files.check_writable(out, force=force)
         prof = P.load(profile)  # the profile must be valid before it is exported
-        result = a7p.export(prof.raw, prof.truing)
+        conventional = {f"rifle.{k}": v for k, v in P.RIFLE_DEFAULTS.items() if f"rifle.{k}" in prof.defaults}
+        result = a7p.export(prof.raw, prof.truing, conventional)
         data = a7p.encode(result.profile)
         files.write_atomic(out, lambda fh: fh.write(data), force=force)
         note(f"wrote {out}")
