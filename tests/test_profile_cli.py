@@ -376,3 +376,19 @@ def test_a_wind_speed_flag_without_a_direction_names_the_flag_not_the_file(conin
     assert 'speed = "10 mph"' in (tmp_path / "w.toml").read_text(encoding="utf-8")
     p = coning("table", tmp_path / "w.toml")
     assert p.returncode == 2 and "w.toml: wind.from: missing" in p.stderr, p.stderr
+
+
+@pytest.mark.parametrize(
+    "units, sight, zero",
+    [("metric", "38.1 mm (a scope in low rings)", "91.44 m zero"), ("imperial", "1.5 in", "100 yd")],
+)
+def test_profile_show_words_the_conventional_values_in_the_documents_units(coning, units, sight, zero):
+    _new(coning, "q2", "--set", f"table.units={units}")
+    p = coning("profile", "show", "q2", "-f", "json")
+    assert p.returncode == 0, p.stderr
+    text = p.stdout
+    assert f"default: the conventional {sight}" in text and f"default: the conventional {zero}" in text, text
+    if units == "metric":
+        assert "conventional 1.5 in" not in text and "conventional 100 yd" not in text
+    table = coning("profile", "show", "q2").stdout
+    assert "default: the conventional" in table

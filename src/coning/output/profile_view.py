@@ -24,8 +24,7 @@ _DEFAULT_SOURCE = {
     "rifle.click": "not set: cards show no clicks",
     "rifle.name": "default",
     "rifle.twist_direction": "default: the conventional right-hand twist",
-    "rifle.sight_height": "default: the conventional 1.5 in (a scope in low rings)",
-    "rifle.zero_range": "default: the conventional 100 yd zero",
+    # rifle.sight_height and rifle.zero_range: worded in the document's units (``show``'s ``conventional``)
     "bullet.name": "default",
     "bullet.max_spin": "not set",
     "bullet.geometry.average_density": "default: lead core",
@@ -142,9 +141,30 @@ def show(prof, view, flags: dict[str, str]):
     )
     qty("rifle.twist", rf.twist, view.unit("small"), "length")
     add("rifle.twist (calibers)", num(rf.twist / b.diameter, 4), "cal/turn", "derived")
+
+    def conventional(key, si, unit, what):  # the filled-in value in the document's units
+        return (
+            None
+            if key in flags or _has(raw, key)
+            else f"default: the conventional {num(U.to(si, unit, 'length')):g} {unit}{what}"
+        )
+
     add("rifle.twist_direction", "right" if rf.twist_sign > 0 else "left")
-    qty("rifle.sight_height", rf.sight_height, view.unit("small"), "length")
-    qty("rifle.zero_range", rf.zero_range, view.unit("range"), "length")
+    sh_unit, zr_unit = view.unit("small"), view.unit("range")
+    qty(
+        "rifle.sight_height",
+        rf.sight_height,
+        sh_unit,
+        "length",
+        source=conventional("rifle.sight_height", rf.sight_height, sh_unit, " (a scope in low rings)"),
+    )
+    qty(
+        "rifle.zero_range",
+        rf.zero_range,
+        zr_unit,
+        "length",
+        source=conventional("rifle.zero_range", rf.zero_range, zr_unit, " zero"),
+    )
     if modelled:  # the shooting conditions (docs/conditions.md): shown when the profile sets them
         if pw.table:
             add("rifle.mv_table", f"{len(pw.table)} rows", "")
