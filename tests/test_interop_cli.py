@@ -188,21 +188,27 @@ def test_bullets_search_formats(run):
 
 def test_profile_new_with_an_ambiguous_bullet_lists_the_candidates(run, tmp_path):
     code, out, err = run("profile", "new", "mine", "--bullet", "30502")
-    lines = err.splitlines()
     assert code == 2 and out == ""
-    assert lines[0].startswith("coning: error: --bullet '30502': 2 bullets match")
-    assert lines[1:] == [
-        "  Barnes 30502: Barnes .4 140gr TAC-XP 30502",
-        "  Hornady 30502: Hornady .308 168gr A-MAX® 30502",
-    ]
+    assert err == (
+        "coning: error: --bullet '30502': ambiguous: 2 bullets match '30502' (Barnes 30502: Barnes .4 140gr TAC-XP "
+        "30502; Hornady 30502: Hornady .308 168gr A-MAX® 30502); give one SKU (with its maker if several share it) "
+        "or more words\n"
+    )
+    code, _, err = run("profile", "new", "mine", "--bullet", "eld")  # many: the first three, and where the rest are
+    n = len(bullets.search("eld"))
+    assert n > 3 and code == 2 and err.count("\n") == 1
+    assert f"ambiguous: {n} bullets match 'eld' (first: " in err and err.count("ELD") >= 3
+    assert err.endswith("; `coning bullets search eld` lists them\n")
     code, _, err = run("profile", "new", "mine", "--bullet", "xyzzy")
-    assert code == 2 and "no bullet in the library matches" in err
+    assert code == 2 and "no bullet in the library matches" in err and err.count("\n") == 1
     assert not (tmp_path / "config" / "coning" / "profiles" / "mine.toml").exists()
 
 
 def test_profile_new_with_a_bullet_asks_for_what_has_no_default_at_once(run):
     code, _, err = run("profile", "new", "mine", "--bullet", "hornady 26333")
-    assert code == 2 and "needs rifle.muzzle_velocity" in err and "needs rifle.twist:" in err
+    assert code == 2 and err.count("\n") == 1, err
+    assert "a new profile needs rifle.muzzle_velocity and rifle.twist: --set 'rifle.muzzle_velocity=" in err
+    assert "--set 'rifle.twist=" in err and "--from NAME" in err
     assert "bullet.length" not in err and "sight_height" not in err and "zero_range" not in err
 
 

@@ -196,15 +196,18 @@ def test_changing_the_bullet_drops_its_measured_data(coning, tmp_path):
 def test_new_without_from_starts_blank_and_asks(coning, tmp_path):
     out = tmp_path / "blank.toml"
     p = coning("profile", "new", "mine", "--out", out)
-    assert p.returncode == 2 and not out.exists()
-    for key in (
+    assert p.returncode == 2 and not out.exists() and p.stderr.count("\n") == 1, p.stderr
+    keys = (
         "bullet.weight",
         "bullet.diameter",
+        "bullet.drag_model",
         "bullet.bc",
         "rifle.muzzle_velocity",
         "rifle.twist",
-    ):
-        assert f"needs {key}: --set '{key}=" in p.stderr, key
+    )
+    assert f"needs {', '.join(keys[:-1])} and {keys[-1]}: " in p.stderr, p.stderr
+    for key in keys:
+        assert f"--set '{key}=" in p.stderr, key
     for key in ("bullet.length", "rifle.sight_height", "rifle.zero_range", "rifle.twist_direction"):
         assert key not in p.stderr, key  # estimated, or a conventional default (issue 20)
     sets = [
@@ -246,14 +249,10 @@ def test_new_lists_every_problem_and_writes_nothing(coning, tmp_path):
         "--set",
         "bullet.drag_model=G9",
     )
-    assert p.returncode == 2
-    lines = p.stderr.splitlines()
-    assert any(
-        line.startswith("coning: error: --set rifle.velocity: unknown key; did you mean 'muzzle_velocity'")
-        for line in lines
-    ), p.stderr
-    assert any(line.startswith("coning: error: --set wind.speed: unknown velocity unit") for line in lines), p.stderr
-    assert any(line.startswith("coning: error: --set bullet.drag_model: unknown drag model") for line in lines)
+    assert p.returncode == 2 and p.stderr.count("\n") == 1, p.stderr  # every problem, in the one line
+    assert p.stderr.startswith("coning: error: --set wind.speed: unknown velocity unit"), p.stderr
+    assert "; --set rifle.velocity: unknown key; did you mean 'muzzle_velocity'" in p.stderr, p.stderr
+    assert "; --set bullet.drag_model: unknown drag model" in p.stderr, p.stderr
     assert not out.exists() and "Traceback" not in p.stderr
 
 

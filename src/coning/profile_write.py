@@ -274,17 +274,20 @@ def new_profile(
         banded = bool(given.get("bc_bands"))  # Sierra's velocity bands stand for the single BC
         missing = [k for k in NEEDED if not has(data, k) and not (k == "bullet.bc" and (custom or banded))]
         if missing:
+            # one problem asks for every missing key at once (issue 20), with how to give each or start elsewhere
             problems = [
-                Said(f"profile new {name}: a new profile needs {k}", "set_key", key=k, example=NEEDED[k])
-                for k in missing
+                Said(
+                    f"profile new {name}: a new profile needs "
+                    + (f"{', '.join(missing[:-1])} and {missing[-1]}" if len(missing) > 1 else missing[0]),
+                    "set_keys_or_from",
+                    keys=[(k, NEEDED[k]) for k in missing],
+                )
             ]
             try:
                 _parse_all(data, source, origins)
             except ProfileError as exc:  # and what is wrong with what was given
                 problems += [p for p in exc.problems if "missing required key" not in p and "missing table" not in p]
-            raise ProfileError(
-                problems + [Said(f"profile new {name}: or start from a profile with the same bullet", "from")]
-            )
+            raise ProfileError(problems)
     prof = _parse_all(data, source, origins)
     _complete(data, prof)
     data = _ordered(data)

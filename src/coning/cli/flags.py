@@ -75,8 +75,11 @@ SAID = {
     "wind_from": ": give it with --wind-from, e.g. --wind-from 9oclock",
     "keep_aero": ", or --keep-aero keeps them",
     "keep_truing": "; --keep-truing keeps it",
-    "set_key": ": --set '{key}={example}'",
-    "from": ": --from NAME (coning profile list)",
+    "set_keys_or_from": lambda keys: (
+        ": "
+        + " ".join(f"--set '{k}={e}'" for k, e in keys)
+        + "; or start from a profile with the same bullet: --from NAME (coning profile list)"
+    ),
     "set_or_unset": lambda keys: "; give your bullet's values with --set, or " + " ".join(f"--unset {k}" for k in keys),
     "set_name": "; --set 'bullet.name=...' to match",
     "set_them": " (--set them to replace)",

@@ -3,16 +3,18 @@
 from __future__ import annotations
 
 import re
+import shlex
 import sys
 from pathlib import Path
 from typing import Annotated, Optional
 
 import typer
 
+from ..errors import UsageProblem
 from .common import ColumnsOpt, ForceOpt, FormatOpt, ProfileArg, check_choice, check_extension, emit, note
 
 EXPORT_FORMATS = ("a7p",)
-CANDIDATES_SHOWN = 20
+CANDIDATES_SHOWN = 3
 
 
 def _name_from(path: Path) -> str:
@@ -146,19 +148,19 @@ def bullet_keys(text: str, length_given: bool = False) -> tuple[dict, list[str]]
     from .. import bullets
 
     rows = bullets.search(text)
-    if len(rows) != 1:
-        head = (
-            f"--bullet {text!r}: no bullet in the library matches; see coning bullets search"
-            if not rows
-            else f"--bullet {text!r}: {len(rows)} bullets match; give one SKU (with its maker if several share it) "
-            "or more words:"
+    if not rows:
+        raise UsageProblem(
+            f"--bullet {text!r}: no bullet in the library matches; `coning bullets search` finds them by maker, "
+            "caliber, weight or SKU"
         )
-        sys.stderr.write(f"coning: error: {head}\n")
-        for r in rows[:CANDIDATES_SHOWN]:
-            sys.stderr.write(f"  {r.company} {r.sku}: {r.description}\n")
-        if len(rows) > CANDIDATES_SHOWN:
-            sys.stderr.write(f"  ... and {len(rows) - CANDIDATES_SHOWN} more (coning bullets search {text})\n")
-        raise typer.Exit(2)
+    if len(rows) > 1:  # one line: the first candidates, and where the rest are listed
+        shown = "; ".join(f"{r.company} {r.sku}: {r.description}" for r in rows[:CANDIDATES_SHOWN])
+        more = len(rows) > CANDIDATES_SHOWN
+        raise UsageProblem(
+            f"--bullet {text!r}: ambiguous: {len(rows)} bullets match {text!r} ({'first: ' if more else ''}{shown}); "
+            "give one SKU (with its maker if several share it) or more words"
+            + (f"; `coning bullets search {shlex.quote(text)}` lists them" if more else "")
+        )
     keys, notes = bullets.profile_dict(rows[0])
     if length_given:
         notes = [n for n in notes if not n.startswith("bullet.length")]  # measured: nothing estimated

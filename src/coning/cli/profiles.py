@@ -170,9 +170,8 @@ def register(app, profile_app) -> None:
                 keep_truing=keep_truing,
                 set_origin=flag("set"),
             )
-        except ProfileError as exc:  # profile new lists every problem, as profile validate does
-            for line in exc.problems:
-                sys.stderr.write(f"coning: error: {said(line)}\n")
+        except ProfileError as exc:  # every problem, in one line (what is missing is asked for at once)
+            sys.stderr.write(f"coning: error: {'; '.join(said(p) for p in exc.problems)}\n")
             raise typer.Exit(2) from None
         if not out:
             files.make_folder(dest.parent, "profile")
