@@ -265,6 +265,22 @@ def test_chrono_write_refuses_a_muzzle_velocity_fit_stopped_at_its_bound(tmp_pat
     assert code == 0 and json.loads(out)["distances"][0]["mean_mps"] == 1810.0
 
 
+def test_distance_is_refused_for_a_file_that_gives_its_own_distances(tmp_path):
+    """--distance places a velocity-only string; a Labradar report or a distance column gives its own: refused in
+    one line rather than silently ignored."""
+    code, _, err = run("chrono", "import", DATA / "labradar-sr0007.csv", "--distance", "15ft")
+    assert code == 2 and err.count("\n") == 1 and "--distance:" in err and "Labradar report" in err, err
+    dv = tmp_path / "dv.csv"
+    dv.write_text("distance,velocity\n0,2700\n10,2690\n", encoding="utf-8")
+    code, _, err = run("chrono", "import", dv, "--distance", "15ft")
+    assert code == 2 and "--distance:" in err and "has a distance column" in err, err
+    v = tmp_path / "v.csv"
+    v.write_text("velocity\n2690\n2710\n", encoding="utf-8")
+    code, out, err = run("chrono", "import", v, "--distance", "15ft", "-f", "json")
+    assert code == 0, err
+    assert json.loads(out)["distances"][0]["distance_yd"] == pytest.approx(5.0, abs=0.01)
+
+
 def test_a_labradar_track_feeds_the_drag_to_true_fit():
     """0-50 yd of Doppler track: the global drag scale to a few percent, the MV to the mean's SE."""
     code, out, err = run("true", "fit", "6.5cm-140-eldm", "--chrono-file", DATA / "labradar-sr0007.csv", "-f", "json")

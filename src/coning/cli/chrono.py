@@ -79,6 +79,16 @@ def register(app, profile_app) -> None:
             series = C.read(text, file, out, d)
         except InputError as exc:
             raise UsageProblem(str(exc)) from None
+        if distance is not None and series.own_distances:  # never silently ignored
+            raise UsageProblem(
+                f"--distance: {file} "
+                + (
+                    "is a Labradar report, which gives its own distances (V0, V10, ...)"
+                    if series.kind == "labradar"
+                    else "has a distance column"
+                )
+                + "; --distance is for a file of velocities alone: leave it out"
+            )
         written = None
         if prof is not None:
             first = series.stats()[0]

@@ -58,6 +58,7 @@ class Series:
     linked: bool  # each row is one shot at every distance (a Doppler track): the means are correlated
     device: dict  # the file's own header lines, as written (Device ID, Series No, Units ...)
     device_stats: dict  # "average", "highest", "lowest", "spread", "sd" (m/s) and "shots" (int) when given
+    own_distances: bool = False  # the file gives each reading's distance (a Labradar report, a distance column)
 
     def stats(self, ddof: int | None = None) -> list[Stats]:
         """Each distance's statistics; the SD with ``ddof`` (default :meth:`sd_ddof`: the device's convention)."""
@@ -214,7 +215,7 @@ def _labradar(rows: list[list[str]], source: str, decimal_comma: bool, first: in
     if not any(v is not None for s in out for v in s):
         raise InputError(f"{source}: no shot has a velocity (every track lost)")
     stats = {k: (U.parse(f"{v} {v_unit}", "velocity") if k != "shots" else v) for k, v in stats.items()}
-    return Series("labradar", distances, tuple(out), True, device, stats)
+    return Series("labradar", distances, tuple(out), True, device, stats, own_distances=True)
 
 
 def _unit_of(header: str) -> tuple[str, str | None]:
@@ -286,7 +287,9 @@ def _plain(rows: list[list[str]], source: str, system: U.System, distance: float
     for _ in lost:
         row = [None] * len(distances)
         shots.append(tuple(row))
-    return Series("plain", distances, tuple(shots), False, {}, {})
+    return Series(
+        "plain", distances, tuple(shots), False, {}, {}, own_distances=bool(cols and "distance" in dict(cols))
+    )
 
 
 def observations(series: Series, label=str) -> tuple[list[Chrono], list[Track]]:
