@@ -110,8 +110,9 @@ def _plausible(v: float, where: str, raw: str, read_as: str | None) -> float:
 
     lo, hi, text = BOUNDS["rifle.muzzle_velocity"]
     if not lo <= v <= hi:
+        read = f" (read as {read_as})" if read_as else ""
         raise InputError(
-            f"{where}: {raw!r}{f' (read as {read_as})' if read_as else ''} is outside the velocities coning models, {text}: "
+            f"{where}: {raw!r}{read} is outside the velocities coning models, {text}: "
             "expected a bullet's velocity in that range"
         )
     return v
