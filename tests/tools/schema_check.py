@@ -683,7 +683,7 @@ def sweep_runs(scratch: Path) -> list[list[str]]:
     for units in ("imperial", "metric"):  # a chronograph file (the only document of a file, not a profile)
         runs += [
             ["chrono", "import", str(CHRONO_SAMPLE), "--units", units],
-            ["chrono", "import", str(scratch / "chrono-off.csv"), "--distance", "0ft", "--units", units],
+            ["chrono", "import", str(scratch / "chrono-off.csv"), "--units", units],  # a Labradar file: no --distance
         ]
     return runs + SWEEP_EXTRA
 
