@@ -100,6 +100,25 @@ def test_export_then_decode(run, tmp_path):
     assert code == 2 and "file exists; add --force" in err
 
 
+def test_export_of_a_blank_template_profile_writes_the_conventional_sight_height_and_zero(run, tmp_path):
+    """`profile new` writes no sight height nor zero range; every command flies 1.5 in and 100 yd (issue 20),
+    and so does the export, saying so."""
+    sets = ["bullet.weight=168 gr", "bullet.diameter=0.308 in", "bullet.drag_model=G7", "bullet.bc=0.218"]
+    sets += ["rifle.muzzle_velocity=2700 ft/s", "rifle.twist=10 in"]
+    code, _, err = run("profile", "new", "p1", *[a for s_ in sets for a in ("--set", s_)])
+    assert code == 0, err
+    written = tomllib.loads((tmp_path / "config" / "coning" / "profiles" / "p1.toml").read_text(encoding="utf-8"))
+    assert "sight_height" not in written["rifle"] and "zero_range" not in written["rifle"]
+    code, _, err = run("profile", "export", "p1", "--out", "p1.a7p")
+    assert code == 0, err
+    assert "rifle.sight_height: not in the profile; written as coning flies it, the conventional '1.5 in'" in err
+    assert "rifle.zero_range: not in the profile; written as coning flies it, the conventional '100 yd'" in err
+    p = a7p.decode((tmp_path / "p1.a7p").read_bytes())
+    assert p.sc_height == 38  # 1.5 in = 38.1 mm, the format's step 1 mm
+    assert p.distances[p.c_zero_distance_idx] == 9144  # 100 yd = 91.44 m, in cm
+    assert p.twist_dir == 0  # right
+
+
 def test_import_export_keeps_the_values_this_coning_reads(run, hand, tmp_path):
     assert run("profile", "import", hand, "mine")[0] == 0
     out = tmp_path / "again.a7p"
@@ -169,21 +188,27 @@ def test_bullets_search_formats(run):
 
 def test_profile_new_with_an_ambiguous_bullet_lists_the_candidates(run, tmp_path):
     code, out, err = run("profile", "new", "mine", "--bullet", "30502")
-    lines = err.splitlines()
     assert code == 2 and out == ""
-    assert lines[0].startswith("coning: error: --bullet '30502': 2 bullets match")
-    assert lines[1:] == [
-        "  Barnes 30502: Barnes .4 140gr TAC-XP 30502",
-        "  Hornady 30502: Hornady .308 168gr A-MAX® 30502",
-    ]
+    assert err == (
+        "coning: error: --bullet '30502': ambiguous: 2 bullets match '30502' (Barnes 30502: Barnes .4 140gr TAC-XP "
+        "30502; Hornady 30502: Hornady .308 168gr A-MAX® 30502); give one SKU (with its maker if several share it) "
+        "or more words\n"
+    )
+    code, _, err = run("profile", "new", "mine", "--bullet", "eld")  # many: the first three, and where the rest are
+    n = len(bullets.search("eld"))
+    assert n > 3 and code == 2 and err.count("\n") == 1
+    assert f"ambiguous: {n} bullets match 'eld' (first: " in err and err.count("ELD") >= 3
+    assert err.endswith("; `coning bullets search eld` lists them\n")
     code, _, err = run("profile", "new", "mine", "--bullet", "xyzzy")
-    assert code == 2 and "no bullet in the library matches" in err
+    assert code == 2 and "no bullet in the library matches" in err and err.count("\n") == 1
     assert not (tmp_path / "config" / "coning" / "profiles" / "mine.toml").exists()
 
 
 def test_profile_new_with_a_bullet_asks_for_what_has_no_default_at_once(run):
     code, _, err = run("profile", "new", "mine", "--bullet", "hornady 26333")
-    assert code == 2 and "needs rifle.muzzle_velocity" in err and "needs rifle.twist:" in err
+    assert code == 2 and err.count("\n") == 1, err
+    assert "a new profile needs rifle.muzzle_velocity and rifle.twist: --set 'rifle.muzzle_velocity=" in err
+    assert "--set 'rifle.twist=" in err and "--from NAME" in err
     assert "bullet.length" not in err and "sight_height" not in err and "zero_range" not in err
 
 

@@ -196,15 +196,18 @@ def test_changing_the_bullet_drops_its_measured_data(coning, tmp_path):
 def test_new_without_from_starts_blank_and_asks(coning, tmp_path):
     out = tmp_path / "blank.toml"
     p = coning("profile", "new", "mine", "--out", out)
-    assert p.returncode == 2 and not out.exists()
-    for key in (
+    assert p.returncode == 2 and not out.exists() and p.stderr.count("\n") == 1, p.stderr
+    keys = (
         "bullet.weight",
         "bullet.diameter",
+        "bullet.drag_model",
         "bullet.bc",
         "rifle.muzzle_velocity",
         "rifle.twist",
-    ):
-        assert f"needs {key}: --set '{key}=" in p.stderr, key
+    )
+    assert f"needs {', '.join(keys[:-1])} and {keys[-1]}: " in p.stderr, p.stderr
+    for key in keys:
+        assert f"--set '{key}=" in p.stderr, key
     for key in ("bullet.length", "rifle.sight_height", "rifle.zero_range", "rifle.twist_direction"):
         assert key not in p.stderr, key  # estimated, or a conventional default (issue 20)
     sets = [
@@ -246,14 +249,10 @@ def test_new_lists_every_problem_and_writes_nothing(coning, tmp_path):
         "--set",
         "bullet.drag_model=G9",
     )
-    assert p.returncode == 2
-    lines = p.stderr.splitlines()
-    assert any(
-        line.startswith("coning: error: --set rifle.velocity: unknown key; did you mean 'muzzle_velocity'")
-        for line in lines
-    ), p.stderr
-    assert any(line.startswith("coning: error: --set wind.speed: unknown velocity unit") for line in lines), p.stderr
-    assert any(line.startswith("coning: error: --set bullet.drag_model: unknown drag model") for line in lines)
+    assert p.returncode == 2 and p.stderr.count("\n") == 1, p.stderr  # every problem, in the one line
+    assert p.stderr.startswith("coning: error: --set wind.speed: unknown velocity unit"), p.stderr
+    assert "; --set rifle.velocity: unknown key; did you mean 'muzzle_velocity'" in p.stderr, p.stderr
+    assert "; --set bullet.drag_model: unknown drag model" in p.stderr, p.stderr
     assert not out.exists() and "Traceback" not in p.stderr
 
 
@@ -347,3 +346,48 @@ def test_validate_bad_toml_and_missing_file(coning, tmp_path):
     assert p.returncode == 2
     lines = p.stderr.splitlines()
     assert lines[0].startswith(f"{broken}: invalid TOML") and lines[1] == f"{tmp_path / 'missing.toml'}: no such file"
+
+
+BLANK = [
+    *("--set", "bullet.weight=168 gr", "--set", "bullet.diameter=0.308 in", "--set", "bullet.drag_model=G7"),
+    *("--set", "bullet.bc=0.218", "--set", "rifle.muzzle_velocity=2700 ft/s", "--set", "rifle.twist=10 in"),
+]
+
+
+def _new(coning, name, *more):
+    """A profile from `profile new`'s blank template (no wind.from, no sight height or zero range)."""
+    p = coning("profile", "new", name, *BLANK, *more)
+    assert p.returncode == 0, p.stderr
+    return p
+
+
+def test_a_wind_speed_flag_without_a_direction_names_the_flag_not_the_file(coning, tmp_path):
+    _new(coning, "p1")
+    text = (tmp_path / "config" / "coning" / "profiles" / "p1.toml").read_text(encoding="utf-8")
+    assert "from" not in tomllib.loads(text)["wind"]
+    p = coning("table", "p1", "--wind", "10")
+    assert p.returncode == 2 and p.stderr.count("\n") == 1, p.stderr
+    assert p.stderr.startswith("coning: error: --wind: '10 mph': a wind speed needs its direction"), p.stderr
+    assert "p1.toml" not in p.stderr and "--wind-from" in p.stderr
+    assert coning("table", "p1", "--wind", "10", "--wind-from", "9oclock").returncode == 0
+    # the speed in the file: the file's key is named
+    (tmp_path / "w.toml").write_text(text.replace('speed = "0 mph"', 'speed = "10 mph"'), encoding="utf-8")
+    assert 'speed = "10 mph"' in (tmp_path / "w.toml").read_text(encoding="utf-8")
+    p = coning("table", tmp_path / "w.toml")
+    assert p.returncode == 2 and "w.toml: wind.from: missing" in p.stderr, p.stderr
+
+
+@pytest.mark.parametrize(
+    "units, sight, zero",
+    [("metric", "38.1 mm (a scope in low rings)", "91.44 m zero"), ("imperial", "1.5 in", "100 yd")],
+)
+def test_profile_show_words_the_conventional_values_in_the_documents_units(coning, units, sight, zero):
+    _new(coning, "q2", "--set", f"table.units={units}")
+    p = coning("profile", "show", "q2", "-f", "json")
+    assert p.returncode == 0, p.stderr
+    text = p.stdout
+    assert f"default: the conventional {sight}" in text and f"default: the conventional {zero}" in text, text
+    if units == "metric":
+        assert "conventional 1.5 in" not in text and "conventional 100 yd" not in text
+    table = coning("profile", "show", "q2").stdout
+    assert "default: the conventional" in table

@@ -19,6 +19,7 @@ from . import memo as _memo
 from . import powder as _powder
 from . import units as U
 from .atmosphere import Air, asm_to_icao_bc, from_density_altitude, icao, speed_of_sound, station_pressure
+from .constants import MAX_MV_SD_FRACTION
 from .drag import STANDARD_MODELS, bc_si
 from .errors import InputError, ProfileError  # noqa: F401 (re-exported)
 from .inputs import twist_text  # noqa: F401 (re-exported)
@@ -812,9 +813,13 @@ def _wind(r: _Reader, w, bare: tuple[str, str], defaults: list[str]) -> Wind:
             direction = U.parse_direction(w["from"], quote="" if "wind.from" in r.origins else '"')
         except U.UnitError as exc:
             r.problem("wind.from", str(exc))
+    elif speed and "wind.speed" in r.origins:  # the speed a flag's: named by its origin, the CLI adds its own flag
+        r.problem(
+            "wind.speed",
+            Said(f"{w['speed']!r}: a wind speed needs its direction, and the profile has no wind.from", "wind_from"),
+        )
     elif speed:
-        hint = "wind_from" if "wind.speed" in r.origins else None  # given as a flag: the CLI names its own
-        r.problem("wind.from", Said('missing: a wind speed needs a direction, e.g. from = "9 oclock"', hint))
+        r.problem("wind.from", 'missing: a wind speed needs a direction, e.g. from = "9 oclock"')
     zones, sds = _wind_zones(r, w.get("zones"), bare) if "zones" in w else ((), ())
     wind = Wind(
         speed=speed or 0.0,
@@ -916,6 +921,13 @@ def _truing(r: _Reader, t: dict, rifle: Rifle | None) -> Truing | None:
                 errors[key] = v
     names, matrix = _covariance(r, t.get("covariance", {}))
     string_sd = r.quantity(t, "muzzle_velocity_sd", "truing.", "velocity", sign="non-negative")
+    reference = mv if mv is not None else (rifle.muzzle_velocity if rifle is not None else None)
+    if string_sd is not None and reference is not None and string_sd > MAX_MV_SD_FRACTION * reference:
+        r.problem(
+            "truing.muzzle_velocity_sd",
+            f"{t['muzzle_velocity_sd']!r} is over {MAX_MV_SD_FRACTION * 100:g} % of the muzzle velocity "
+            f'({_both(reference, "velocity")}): not a shot-to-shot spread (expected an SD such as "10 ft/s")',
+        )
     if len(r.problems) > before:
         return None
     return Truing(

@@ -52,7 +52,7 @@ def register(app, profile_app) -> None:
         """
         from .. import truing as T
         from .. import units as U
-        from ..errors import InputError
+        from ..errors import InputError, SolverError
         from ..output import chrono_view as V
         from ..truing import chrono as C
         from .truing import _check_write_first, _date, _read, _write
@@ -79,6 +79,16 @@ def register(app, profile_app) -> None:
             series = C.read(text, file, out, d)
         except InputError as exc:
             raise UsageProblem(str(exc)) from None
+        if distance is not None and series.own_distances:  # never silently ignored
+            raise UsageProblem(
+                f"--distance: {file} "
+                + (
+                    "is a Labradar report, which gives its own distances (V0, V10, ...)"
+                    if series.kind == "labradar"
+                    else "has a distance column"
+                )
+                + "; --distance is for a file of velocities alone: leave it out"
+            )
         written = None
         if prof is not None:
             first = series.stats()[0]
@@ -93,6 +103,13 @@ def register(app, profile_app) -> None:
             obs = T.Chrono(first.distance, first.mean, se, given, f"{out('range', first.distance):g}")
             settings = T.Settings(system=out)
             res = T.true_mv(prof, obs, settings)
+            stopped = next((p for p in res.parameters if p.status == "at bound"), None)
+            if stopped is not None:  # the bound is no measurement: never written into the profile
+                raise SolverError(
+                    f"--write {write}: nothing written: {file}'s mean {out('velocity', first.mean):.1f} {vu} at "
+                    f"{out('range', first.distance):g} {out.unit('range')}: the muzzle velocity {stopped.note} "
+                    f"(check the file's velocities and their unit, and {write}'s rifle.muzzle_velocity)"
+                )
             mv_se = res.se("muzzle_velocity")
             t = T.record(
                 prof,
