@@ -199,6 +199,14 @@ def test_a_semicolon_labradar_report_and_a_plain_csv(tmp_path):
     assert code == 2 and "bad.csv:3" in err and err.count("\n") == 1
 
 
+def test_a_plain_csv_of_velocities_at_distances_counts_only_its_zeros_as_lost():
+    """One reading a row, at several distances: a row's other distances were not measured, not lost; a 0 is
+    a lost track at its own distance only."""
+    text = "distance,velocity\n0yd,2702\n0yd,2698\n0yd,0\n50yd,2647\n100yd,2593\n"
+    stats = C.read(text, "track.csv", U.System("imperial")).stats()
+    assert [(round(s.distance / YD), s.count, s.lost) for s in stats] == [(0, 2, 1), (50, 1, 0), (100, 1, 0)]
+
+
 def test_chrono_write_keeps_the_mv_and_never_overwrites_without_force(tmp_path):
     _, text = P.read_text("6.5cm-140-eldm")
     mine = tmp_path / "mine.toml"

@@ -171,6 +171,11 @@ def prepare(scratch: Path) -> None:
     )
     chrono = CHRONO_SAMPLE.read_text(encoding="utf-8")  # a device line that disagrees with the shots: a warning
     (scratch / "chrono-off.csv").write_text(chrono.replace("Average,2701.60", "Average,2705.00"), encoding="utf-8")
+    # plain chronograph files (no device statistics lines): a velocity string, and velocities at distances
+    (scratch / "string.csv").write_text("velocity\n2701fps\n2695fps\n2712fps\n0\n2688fps\n", encoding="utf-8")
+    (scratch / "track.csv").write_text(
+        "distance,velocity\n0yd,2702fps\n50yd,2647fps\n100yd,2593fps\n", encoding="utf-8"
+    )
     user = P.user_dir()  # profile list: a user's own profile and a broken one beside the bundled ones
     user.mkdir(parents=True, exist_ok=True)
     (user / "mine.toml").write_text(MINIMAL_PROFILE.replace('name = "minimal"', 'name = "mine"'), encoding="utf-8")
@@ -684,6 +689,8 @@ def sweep_runs(scratch: Path) -> list[list[str]]:
         runs += [
             ["chrono", "import", str(CHRONO_SAMPLE), "--units", units],
             ["chrono", "import", str(scratch / "chrono-off.csv"), "--units", units],  # a Labradar file: no --distance
+            ["chrono", "import", str(scratch / "string.csv"), "--distance", "15ft", "--units", units],
+            ["chrono", "import", str(scratch / "track.csv"), "--units", units],
         ]
     return runs + SWEEP_EXTRA
 

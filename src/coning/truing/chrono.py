@@ -59,6 +59,9 @@ class Series:
     device: dict  # the file's own header lines, as written (Device ID, Series No, Units ...)
     device_stats: dict  # "average", "highest", "lowest", "spread", "sd" (m/s) and "shots" (int) when given
     own_distances: bool = False  # the file gives each reading's distance (a Labradar report, a distance column)
+    # Lost readings (a 0) by distance, for a file of readings that are not linked into shots (a plain CSV):
+    # there a shot row holds one reading, and its other distances were not measured, not lost.
+    lost_at: tuple[tuple[float, int], ...] = ()
 
     def stats(self, ddof: int | None = None) -> list[Stats]:
         """Each distance's statistics; the SD with ``ddof`` (default :meth:`sd_ddof`: the device's convention)."""
@@ -66,7 +69,10 @@ class Series:
         out = []
         for k, d in enumerate(self.distances):
             vals = [s[k] for s in self.shots if k < len(s) and s[k] is not None]
-            lost = sum(1 for s in self.shots if k < len(s) and s[k] is None)
+            if self.linked:
+                lost = sum(1 for s in self.shots if k < len(s) and s[k] is None)
+            else:
+                lost = dict(self.lost_at).get(d, 0)
             if not vals:
                 continue
             sd = float(np.std(vals, ddof=ddof)) if len(vals) > 1 else None
@@ -285,11 +291,15 @@ def _plain(rows: list[list[str]], source: str, system: U.System, distance: float
         row: list[float | None] = [None] * len(distances)
         row[index[d]] = v
         shots.append(tuple(row))
-    for _ in lost:
-        row = [None] * len(distances)
-        shots.append(tuple(row))
     return Series(
-        "plain", distances, tuple(shots), False, {}, {}, own_distances=bool(cols and "distance" in dict(cols))
+        "plain",
+        distances,
+        tuple(shots),
+        False,
+        {},
+        {},
+        own_distances=bool(cols and "distance" in dict(cols)),
+        lost_at=tuple((d, lost.count(d)) for d in sorted(set(lost))),
     )
 
 
