@@ -55,7 +55,7 @@ def register(app, profile_app) -> None:
         from ..errors import InputError, SolverError
         from ..output import chrono_view as V
         from ..truing import chrono as C
-        from .truing import _check_write_first, _date, _read, _write
+        from .truing import _check_write_first, _date, _mv_record, _read, _write
 
         if units is not None:
             check_choice(units, tuple(U.SYSTEMS), "--units")
@@ -111,17 +111,7 @@ def register(app, profile_app) -> None:
                     f"(check the file's velocities and their unit, and {write}'s rifle.muzzle_velocity)"
                 )
             mv_se = res.se("muzzle_velocity")
-            t = T.record(
-                prof,
-                method="mv+drag" if res.profile.truing.drag_scale else "mv",
-                date=day,
-                observations=[T.observation(prof, obs, "mv", day)],
-                muzzle_velocity=res.muzzle_velocity,
-                standard_errors={"muzzle_velocity": mv_se} if mv_se is not None else None,
-                keep=("drag",),
-                covariance=(res.names, res.covariance),
-                muzzle_velocity_sd=first.sd,  # None for one shot: no SD measured, none stored
-            )
+            t = _mv_record(prof, obs, res, day, muzzle_velocity_sd=first.sd)  # one shot: no SD, none stored
             _write(write, prof, t, out, force, "coning chrono import")
             written = (
                 f"written to {write}'s [truing]: muzzle velocity {out('velocity', res.muzzle_velocity):.1f} ± "

@@ -175,6 +175,25 @@ def _reach(exc, given, range_: float, prof, flag: str, text: str):
     return SolverError(f"{flag} {text}: {exc}{hint}")
 
 
+def _mv_record(prof, obs, res, day: str, muzzle_velocity_sd=None):
+    """The [truing] a muzzle-velocity fit (``true mv``, ``chrono import --write``) keeps: the MV, its standard
+    error and covariance, a drag truing kept as it was; ``muzzle_velocity_sd`` a chronograph string's SD."""
+    from .. import truing as T
+
+    se = res.se("muzzle_velocity")
+    return T.record(
+        prof,
+        method="mv+drag" if res.profile.truing.drag_scale else "mv",
+        date=day,
+        observations=[T.observation(prof, obs, "mv", day)],
+        muzzle_velocity=res.muzzle_velocity,
+        standard_errors={"muzzle_velocity": se} if se is not None else None,
+        keep=("drag",),
+        covariance=(res.names, res.covariance),
+        muzzle_velocity_sd=muzzle_velocity_sd,
+    )
+
+
 def _write(profile_ref, prof, t, out, force: bool, tool: str) -> None:
     from .. import truing as T
     from .flags import TRUING_ASIDE
@@ -297,18 +316,7 @@ def register(app, profile_app) -> None:
                 note(f"warning: {w}")
         emit([tab], fmt, doc, columns)
         if write:
-            se = res.se("muzzle_velocity")
-            t = T.record(
-                prof,
-                method="mv+drag" if res.profile.truing.drag_scale else "mv",
-                date=day,
-                observations=[T.observation(prof, obs, "mv", day)],
-                muzzle_velocity=res.muzzle_velocity,
-                standard_errors={"muzzle_velocity": se} if se is not None else None,
-                keep=("drag",),
-                covariance=(res.names, res.covariance),
-            )
-            _write(profile, prof, t, out, force, "coning true mv")
+            _write(profile, prof, _mv_record(prof, obs, res, day), out, force, "coning true mv")
 
     @true_app.command("drag")
     @with_shot_options
