@@ -2,7 +2,9 @@
 solver's comparison with the single-shot solver, a bundled profile edited as its TOML, and a hand-built a7p
 file. A support module, not a test module (no test imports another test module: tests/test_architecture.py)."""
 
+import contextlib
 import hashlib
+import io
 import math
 
 from coning import atmosphere as A
@@ -142,3 +144,16 @@ def setter(**keys):
             profile.set_key(data, dotted.replace("__", "."), value)
 
     return edit
+
+
+def run(*args) -> tuple[int, str, str]:
+    """``coning ARGS`` in-process: (exit code, stdout, stderr)."""
+    from coning import cli
+
+    out, err = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        try:
+            code = cli.main([str(a) for a in args])
+        except SystemExit as exc:
+            code = exc.code
+    return code, out.getvalue(), err.getvalue()

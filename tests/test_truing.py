@@ -3,8 +3,6 @@ and the [truing] section kept, applied, stated and removed. In-process: ``cli.ma
 
 from __future__ import annotations
 
-import contextlib
-import io
 import json
 import math
 import tomllib
@@ -12,10 +10,10 @@ import tomllib
 import numpy as np
 import pytest
 
-from coning import cli
 from coning import profile as P
 from coning import truing as T
 from coning import units as U
+from support import run
 
 PROFILE = "6.5cm-140-eldm"  # MV 2710 ft/s, G7 BC 0.326 (bundled); Mach 1.2 near 1140 yd
 TRUE_MV = 2650.0  # ft/s: the "real" rifle, 60 ft/s slower than the box
@@ -28,16 +26,6 @@ def home(tmp_path, monkeypatch):
     monkeypatch.setenv("XDG_CONFIG_HOME", str(tmp_path / "config"))
     monkeypatch.setenv("NO_COLOR", "1")
     return tmp_path
-
-
-def run(*args) -> tuple[int, str, str]:
-    out, err = io.StringIO(), io.StringIO()
-    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
-        try:
-            code = cli.main([str(a) for a in args])
-        except SystemExit as exc:
-            code = exc.code
-    return code, out.getvalue(), err.getvalue()
 
 
 def run_json(*args) -> dict:

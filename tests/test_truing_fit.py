@@ -6,8 +6,6 @@ the come-ups are `coning table`'s for it, exact or with seeded Gaussian noise.""
 
 from __future__ import annotations
 
-import contextlib
-import io
 import json
 import re
 from pathlib import Path
@@ -15,12 +13,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from coning import cli
 from coning import drag as D
 from coning import profile as P
 from coning import truing as T
 from coning import units as U
 from coning.truing import chrono as C
+from support import run
 
 NAME = "m118lr-175"  # 2600 ft/s, G7 0.243: Mach 1.0 near 990 yd, Mach 0.80 at 1500 yd
 YD = U.YARD
@@ -32,16 +30,6 @@ def home(tmp_path, monkeypatch):
     monkeypatch.setenv("XDG_CONFIG_HOME", str(tmp_path / "config"))
     monkeypatch.setenv("NO_COLOR", "1")
     return tmp_path
-
-
-def run(*args) -> tuple[int, str, str]:
-    out, err = io.StringIO(), io.StringIO()
-    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
-        try:
-            code = cli.main([str(a) for a in args])
-        except SystemExit as exc:
-            code = exc.code
-    return code, out.getvalue(), err.getvalue()
 
 
 @pytest.fixture(scope="module")
