@@ -95,7 +95,7 @@ def test_spin_decays_as_the_spin_damping_says(m118, m118_flight):
     """The MPM's spin against ``stability.spin_history`` along the point-mass path (same Clp, air)."""
     sh = solution.shot(m118, wind=False, step=solution.DENSE_STEP)
     traj = trajectory.solve(sh, [1000 * YARD], m118_flight.elevation, dense=True, events=False)
-    airs = [trajectory.air_along(sh, r) for r in traj.dense]
+    airs = trajectory.airs_along(sh, traj.dense)
     spins = stability.spin_history(
         [r.time for r in traj.dense],
         [r.mach * a for r, (_, a) in zip(traj.dense, airs)],

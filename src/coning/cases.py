@@ -98,7 +98,7 @@ class Case:
         # ranges) share one model, its coefficient lookups and its muzzle stability.
         return _memo.remember(
             "aero-model",
-            self._model_key,
+            self.model_key,
             lambda: _aero.build(
                 self.profile.bullet,
                 self.profile.rifle.twist,
@@ -111,7 +111,7 @@ class Case:
         )
 
     @property
-    def _model_key(self) -> str:
+    def model_key(self) -> str:
         """The inputs of the aerodynamic model (``aero.build``) as a memo key: the bullet, the twist, the muzzle."""
         return self._part("model-key", lambda: f"{self.profile.bullet!r} {self.profile.rifle.twist!r} {self.muzzle!r}")
 
@@ -132,7 +132,7 @@ class Case:
         mdl = self.model  # first: its errors are the model's
         return _memo.remember(
             "muzzle-stability",
-            f"{self._model_key} {sg!r} {coning_angle!r}",
+            f"{self.model_key} {sg!r} {coning_angle!r}",
             lambda: _stab.analyse(
                 mdl,
                 velocity=m.velocity,
@@ -230,7 +230,7 @@ def _shot(profile: Profile, *, wind: bool) -> _traj.Shot:
         zero_range=r.zero_range,
         air=profile.air,
         wind_speed=profile.wind.speed if wind else 0.0,
-        wind_from=profile.wind.direction,
+        wind_from=profile.wind.direction if wind else 0.0,  # calm: every wind's calm shot is one (one memo key)
         look_angle=profile.table.look_angle,
         step=_traj.DEFAULT_STEP,
         latitude=site.latitude if wind else None,

@@ -100,7 +100,7 @@ def _conditions_along(resolved: Case, ranges, coning_angle: float = math.radians
     traj = _traj.solve(sh, stops, dense=True, events=False)
     resolved.drag_coverage(min(r.mach for r in traj.rows), m.mach, "the flight to that range")
     samples = [r for r in traj.dense if r.range <= stops[-1] + 1e-9]
-    airs = [_traj.air_along(sh, r) for r in samples]
+    airs = _traj.airs_along(sh, samples)
     speeds = [r.mach * a for r, (_, a) in zip(samples, airs)]
     spins = _stab.spin_history(
         [r.time for r in samples], speeds, [r.mach for r in samples], [rho for rho, _ in airs], mdl, m.spin
@@ -151,9 +151,12 @@ def dynamic_along(resolved: Case | Profile, ranges) -> tuple[DynamicRow, ...] | 
     rows and a 25 yd grid between them). None when the aerodynamics lack the pitch damping or the Magnus
     moment (CMq+CMα̇, CMpα) that linear theory needs, or the bullet is gyroscopically unstable somewhere."""
     wanted = {float(r) for r in ranges} | {0.0}  # the muzzle always: where an unstable flight starts
-    # Remembered by the whole load and the ranges (``memo``): a table run again on a load needs no dense flight.
+    # Remembered by its inputs (``memo``): the calm shot, the aerodynamic model's (the bullet, the twist, the
+    # muzzle) and the ranges; a table run again on a load, in any wind, needs no dense flight.
     return _memo.remember(
-        "dynamic", f"{resolved.profile!r} {sorted(wanted)!r}", lambda: _dynamic_along(resolved, wanted)
+        "dynamic",
+        f"{resolved.calm!r} {resolved.model_key} {sorted(wanted)!r}",
+        lambda: _dynamic_along(resolved, wanted),
     )
 
 
@@ -534,8 +537,8 @@ def drift(
         # table of the load, whatever its ranges.
         fit_only = "mpm" not in methods
         mpm_ranges = sorted(set(fit_at) if fit_only else set(flown) | set(fit_at))
-        flight = _memo.remember(
-            "mpm-fit" if fit_only else "mpm-rows",  # the file cache keeps the first: one per load
+        flight = _memo.remember(  # the file cache keeps the fit's own flight: one per load
+            "mpm-fit" if mpm_ranges == fit_at else "mpm-rows",
             f"{calm!r} {key_mdl} {mpm_ranges!r} {m.spin!r} {sign!r} {elevation!r} {scale!r}",
             lambda: _fly_mpm(calm, mdl, mpm_ranges, m.spin, sign, elevation, scale),
         )
@@ -571,7 +574,7 @@ def drift(
     if integrate:
 
         def integration():
-            airs = [_traj.air_along(sh, row) for row in dense]
+            airs = _traj.airs_along(sh, dense)
             speeds = [row.mach * a for row, (_, a) in zip(dense, airs)]
             return tuple(
                 _drift.paper_integration(

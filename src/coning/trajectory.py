@@ -1285,9 +1285,11 @@ def air_function(shot: Shot):
     return air
 
 
-def air_along(shot: Shot, row: Row) -> tuple[float, float]:
-    """``air_at`` a trajectory point (a row: range along the LOS, drop below it)."""
-    return air_at(shot, row.range, -row.drop)
+def airs_along(shot: Shot, rows) -> list[tuple[float, float]]:
+    """``air_at`` each point of a trajectory (rows: range along the LOS, drop below it), the firing point's
+    air found once."""
+    air = air_function(shot)
+    return [air(row.range, -row.drop) for row in rows]
 
 
 def cant_offset(bore_above_impact: float, cant: float) -> tuple[float, float]:

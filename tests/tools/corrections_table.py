@@ -79,7 +79,7 @@ def decomposition(name: str, yards: int) -> dict[str, float]:
     sh = solution.shot(p, wind=False, step=solution.DENSE_STEP)
     el = trajectory.zero_elevation(solution.shot(p, wind=False))
     dense = trajectory.solve(sh, [yards * YARD], el, dense=True, events=False).dense
-    airs = [trajectory.air_along(sh, r) for r in dense]
+    airs = trajectory.airs_along(sh, dense)
     speeds = [r.mach * a for r, (_, a) in zip(dense, airs)]
     spins = stability.spin_history(
         [r.time for r in dense], speeds, [r.mach for r in dense], [rho for rho, _ in airs], mdl, m.spin

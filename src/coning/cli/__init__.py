@@ -98,6 +98,10 @@ def single_app(name: str) -> typer.Typer:
         one.callback()(_main)
         if name in CORE_COMMANDS and not _REGISTERED:  # the full app not built: this command alone is decorated
             _core.add(one, name)
+        elif name == "batch" and not _REGISTERED:  # a batch's requests add their own commands
+            from . import batch
+
+            batch.register(one, profile_app)
         else:
             one.registered_commands = [c for c in app.registered_commands if c.name == name]
             one.registered_groups = [g for g in app.registered_groups if g.name == name]
@@ -115,7 +119,9 @@ def _app_for(args: list[str], every: bool = False) -> typer.Typer:
         return full_app()
     if first in CORE_COMMANDS:
         return single_app(first)
-    if (every or first == "batch") and args and args[0] == first and first in _names():
+    if first == "batch" and args[0] == first and not every:  # its requests name the commands they need
+        return single_app(first)
+    if every and args and args[0] == first and first in _names():
         return single_app(first)
     return full_app()
 

@@ -29,7 +29,7 @@ The Magnus-force sign convention (positive CNpα pushes a RH-spinning bullet who
 air flow downward) cannot be checked that way: CNpα does not enter T, and no bundled profile gives it.
 
 Frame and air: the point-mass solver's (``trajectory.py``): x along the line of sight, y up, z right,
-muzzle at (0, -sight height, 0); density and speed of sound from ``trajectory.air_along``. Angles of
+muzzle at (0, -sight height, 0); density and speed of sound from ``trajectory.air_function``. Angles of
 the spin axis are "aircraft-type" pitch (nose up +) and yaw (nose right +), combined as the complex
 ``pitch + i yaw`` (the paper's wind-axes plot; a RH bullet's modes turn clockwise in it).
 

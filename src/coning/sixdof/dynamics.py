@@ -122,7 +122,7 @@ class Environment:
 def environment_of(shot, *, wind: bool = True, zones=()) -> Environment:
     """The point-mass shot's gravity, wind and air (``trajectory.Shot``), for the 6-DoF: the same
     frame, the same horizontal wind in the inclined LOS frame and the same ICAO lapse
-    (``trajectory.air_along``). ``zones``: ``(from range m, speed, from-direction)`` of ranged wind."""
+    (``trajectory.air_function``). ``zones``: ``(from range m, speed, from-direction)`` of ranged wind."""
     from dataclasses import replace
 
     from .. import trajectory as _traj
