@@ -155,3 +155,62 @@ def test_a_shortened_flight_is_the_flight_to_fewer_ranges():
             assert cut == own
             assert cut.rows == own.rows and cut.events == own.events
     assert T.shortened(longer, [150 * yd], sh.step) is None  # not a range of the longer flight
+
+
+def _documents():
+    from hypothesis import strategies as st
+
+    atoms = st.one_of(
+        st.floats(allow_nan=True, allow_infinity=True),
+        st.sampled_from([0.0, -0.0, 1e-300, -2.5]),
+        st.integers(),
+        st.booleans(),
+        st.none(),
+        st.text(max_size=3),
+        st.just((1.0, -0.0)),  # a tuple: written as a list, still plain
+    )
+    keys = st.one_of(st.text(max_size=3), st.integers(max_value=3, min_value=0))  # an int key is not plain
+    values = st.recursive(
+        atoms,
+        lambda inner: st.one_of(st.lists(inner, max_size=4), st.dictionaries(keys, inner, max_size=4)),
+        max_leaves=20,
+    )
+    return st.dictionaries(st.text(max_size=3), values, max_size=5)  # a document is an object
+
+
+def test_the_one_walk_of_a_document_is_the_three():
+    """``render.plain_json_value``, what ``coning batch`` hands each answer on as, is ``json_value`` when
+    ``plain_json`` holds for that value, else None; a NaN or an infinity anywhere is refused alike."""
+    from hypothesis import given, settings
+
+    from coning.errors import RenderError
+    from coning.output import render
+
+    @settings(max_examples=400, deadline=None)
+    @given(_documents())
+    def check(doc):
+        try:
+            expected = render.json_value(doc)
+        except RenderError:
+            try:
+                render.plain_json_value(doc)
+            except RenderError:
+                return
+            raise AssertionError(f"{doc!r}: a NaN or infinity the three walks refuse was let through") from None
+        got = render.plain_json_value(doc)
+        if render.plain_json(expected) and all(type(k) is str for k in _keys(doc)):
+            assert got is not None and repr(got) == repr(expected), doc
+        else:
+            assert got is None, doc
+
+    check()
+
+
+def _keys(obj):
+    if isinstance(obj, dict):
+        for k, v in obj.items():
+            yield k
+            yield from _keys(v)
+    elif isinstance(obj, (list, tuple)):
+        for v in obj:
+            yield from _keys(v)

@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import functools
 import math
-from dataclasses import field
+from dataclasses import field, replace
 
 from . import aero as _aero
 from . import drag as _drag
@@ -77,6 +77,10 @@ class Case:
     def air(self):
         """The air at the firing point."""
         return self.profile.air
+
+    def calm_stepped(self, step: float) -> _traj.Shot:
+        """The calm shot integrated with ``step`` (m) instead (a dense flight integrated again), one per case."""
+        return self._part(("calm", step), lambda: replace(self.calm, step=step))
 
     @property
     def zero_air(self):
@@ -187,7 +191,13 @@ def resolve(profile: Profile | Case) -> Case:
     is)."""
     if isinstance(profile, Case):
         return profile
-    return Case(profile, _muzzle(profile), _shot(profile, wind=True), _shot(profile, wind=False))
+    # Remembered by the profile (``memo``): the requests of a batch on one load share its case, and with it what
+    # the case has derived (the model, the stability, its shots' memo keys).
+    return _memo.remember(
+        "case",
+        repr(profile),
+        lambda: Case(profile, _muzzle(profile), _shot(profile, wind=True), _shot(profile, wind=False)),
+    )
 
 
 def _muzzle(profile: Profile) -> Muzzle:

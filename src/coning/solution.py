@@ -96,7 +96,7 @@ def _conditions_along(resolved: Case, ranges, coning_angle: float = math.radians
     calm trajectory, the spin decayed along it (``stability.spin_history``): one dense flight for all."""
     m, mdl = resolved.muzzle, resolved.model
     stops = sorted({float(r) for r in ranges})
-    sh = replace(resolved.calm, step=DENSE_STEP)
+    sh = resolved.calm_stepped(DENSE_STEP)
     traj = _traj.solve(sh, stops, dense=True, events=False)
     resolved.drag_coverage(min(r.mach for r in traj.rows), m.mach, "the flight to that range")
     samples = [r for r in traj.dense if r.range <= stops[-1] + 1e-9]
@@ -454,7 +454,7 @@ def drift(
     m = resolved.muzzle
     mdl = resolved.model
     sign = r.twist_sign
-    sh = replace(resolved.calm, step=DENSE_STEP)
+    sh = resolved.calm_stepped(DENSE_STEP)
     # Each flight below is remembered by all its inputs (``memo``): a batch of requests on one load flies it once.
     key_sh = repr(sh)
     if elevation is None:
@@ -521,7 +521,7 @@ def drift(
         st.coefficients.ix, st.coefficients.iy, m.spin, m.rho, b.area, b.diameter, m.velocity, st.coefficients.cm_alpha
     )
     mpm_at, ratios, scf_fit = {}, [], None
-    key_mdl = repr(mdl)
+    key_mdl = resolved.model_key  # the model's inputs (``Case.model``)
     if fly_mpm:
         # The fit's grid does not depend on the ranges asked for: one value per load; only a bullet that stops
         # before 150 yd falls back to the farthest range asked for, remembered with it.

@@ -21,6 +21,7 @@ from dataclasses import field, replace
 
 from . import drift as _drift
 from . import jump as _jump
+from . import memo as _memo
 from . import solution as _sol
 from . import trajectory as _traj
 from .cases import Case, resolve, takes_case
@@ -254,6 +255,12 @@ def corrections(
     )
 
 
+def _fly(sh: _traj.Shot, ranges) -> tuple[float, _traj.Trajectory]:
+    """(the zero's bore elevation, the shot's point-mass flight to ``ranges`` from it)."""
+    elevation = _traj.zero_elevation(sh)
+    return elevation, _traj.solve(sh, ranges, elevation)
+
+
 @takes_case
 def build(
     resolved: Case | Profile,
@@ -285,8 +292,8 @@ def build(
             scf=scf,
         )
     sh = resolved.shot
-    elevation = _traj.zero_elevation(sh)
-    traj = _traj.solve(sh, ranges, elevation)
+    # Remembered by the shot and the ranges (``memo``): the same table asked again in a process is not flown again.
+    elevation, traj = _memo.remember("table-flight", f"{sh!r} {ranges!r}", lambda: _fly(sh, ranges))
     muzzle_mach = resolved.muzzle.mach
     drag_note = (
         resolved.drag_coverage(

@@ -160,32 +160,50 @@ def plain_json_value(doc: dict) -> Any:
     of three (``coning batch`` hands each request's document on as values): the same checks (a NaN or an
     infinity anywhere raises ``RenderError``), the same values."""
     plain = True
+    isfinite = math.isfinite
 
     def walk(obj: Any) -> Any:
         nonlocal plain
         kind = type(obj)
         if kind is float:
-            if not math.isfinite(obj):
+            if not isfinite(obj):
                 raise RenderError("a result is not a finite number (NaN or infinity); refusing to print it")
             return 0.0 if obj == 0 else obj
         if kind is str or kind is int or kind is bool or obj is None:
             return obj
-        if kind is dict:  # the common containers first (the same as the general branches below)
+        # The common containers first, their floats and atoms taken here (a call per value was half the walk);
+        # the same as the general branches below.
+        if kind is dict:
             out = {}
             for k, v in obj.items():
                 if type(k) is not str:
                     plain = False
                 vk = type(v)
-                if vk is str or vk is int or vk is bool or v is None:
+                if vk is float:
+                    if not isfinite(v):
+                        raise RenderError("a result is not a finite number (NaN or infinity); refusing to print it")
+                    out[k] = 0.0 if v == 0 else v
+                elif vk is str or vk is int or vk is bool or v is None:
                     out[k] = v
                 else:
                     out[k] = walk(v)
             return out
         if kind is list:
-            return [walk(v) for v in obj]
+            items = []
+            for v in obj:
+                vk = type(v)
+                if vk is float:
+                    if not isfinite(v):
+                        raise RenderError("a result is not a finite number (NaN or infinity); refusing to print it")
+                    items.append(0.0 if v == 0 else v)
+                elif vk is str or vk is int or vk is bool or v is None:
+                    items.append(v)
+                else:
+                    items.append(walk(v))
+            return items
         if isinstance(obj, float):
             value = 0.0 if obj == 0 else obj
-            if not math.isfinite(obj):
+            if not isfinite(obj):
                 raise RenderError("a result is not a finite number (NaN or infinity); refusing to print it")
             if type(value) is not float:
                 plain = False

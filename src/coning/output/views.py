@@ -104,30 +104,39 @@ def range_table(rt, out: Out) -> tuple[Tabular, dict]:
             for u in ("moa", "mil"):
                 cols.append(Column(f"elevation_{name}_{u}", f"{label} {ANGLE_LABEL[u]}", 2, json_digits=4, priority=9))
     rows = []
+    k_range, k_velocity, k_energy = (
+        out.key("range", "range"),
+        out.key("velocity", "velocity"),
+        out.key("energy", "energy"),
+    )
+    k_drop, k_windage, k_spin_drift, k_jump, k_vertical, k_horizontal, k_cant = (
+        out.key("drop", name)
+        for name in ("drop", "windage", "spin_drift", "jump", "coriolis_vertical", "coriolis_horizontal", "cant")
+    )
     for r in rt.rows:
         row = {
-            out.key("range", "range"): out("range", r.range),
-            out.key("drop", "drop"): out("drop", r.drop),
+            k_range: out("range", r.range),
+            k_drop: out("drop", r.drop),
             "elevation_moa": moa(r.elevation),
             "elevation_mil": mil(r.elevation),
-            out.key("drop", "windage"): out("drop", r.windage),
+            k_windage: out("drop", r.windage),
             "windage_moa": moa(r.windage_dial),
             "windage_mil": mil(r.windage_dial),
-            out.key("velocity", "velocity"): out("velocity", r.velocity),
+            k_velocity: out("velocity", r.velocity),
             "mach": r.mach,
-            out.key("energy", "energy"): out("energy", r.energy),
+            k_energy: out("energy", r.energy),
             "time_s": r.time,
-            out.key("drop", "spin_drift"): out("drop", r.spin_drift),
-            out.key("drop", "jump"): out("drop", r.jump),
+            k_spin_drift: out("drop", r.spin_drift),
+            k_jump: out("drop", r.jump),
         }
         if click:
             row["elevation_clicks"] = float(round(r.elevation / click))
             row["windage_clicks"] = float(round(r.windage_dial / click))
         if earth:
-            row[out.key("drop", "coriolis_vertical")] = out("drop", r.coriolis_vertical)
-            row[out.key("drop", "coriolis_horizontal")] = out("drop", r.coriolis_horizontal)
+            row[k_vertical] = out("drop", r.coriolis_vertical)
+            row[k_horizontal] = out("drop", r.coriolis_horizontal)
         if p.shot.cant:
-            row[out.key("drop", "cant")] = out("drop", r.cant)
+            row[k_cant] = out("drop", r.cant)
         if dynamic:
             d = dynamic.get(r.range)
             row["sd"] = d.sd if d else None
@@ -844,21 +853,20 @@ def jump(results, ranges, profile, out: Out, method: str = "mccoy", verbose: boo
     ]
     srows = []
     offset_keys = {m: out.key("drop", m.replace("-", "_")) for m in JUMP_LABELS}
+    k_range, k_vertical = out.key("range", "range"), out.key("drop", "vertical")
     for jr in results:
         cj = jr.coning
         fp = jr.firing_point.vertical if jr.firing_point else None
         applied = finite(jr.angle(method))
+        valued = [(key, m, finite(jr.angle(m)) is not None) for m, key in offset_keys.items()]
         offsets = []
         for r in ranges:
             o = {
-                out.key("range", "range"): clean(out("range", r), 3),
-                out.key("drop", "vertical"): clean(out("drop", jr.offset(method, r)), 4)
-                if applied is not None
-                else None,
+                k_range: clean(out("range", r), 3),
+                k_vertical: clean(out("drop", jr.offset(method, r)), 4) if applied is not None else None,
             }
-            for m, key in offset_keys.items():
-                a = finite(jr.angle(m))
-                o[key] = clean(out("drop", jr.offset(m, r)), 4) if a is not None else None
+            for key, m, has in valued:
+                o[key] = clean(out("drop", jr.offset(m, r)), 4) if has else None
             offsets.append(o)
         row = {
             "wind_from_clock": clean(U.clock_of(jr.wind_from), 3),
