@@ -112,6 +112,17 @@ def test_corrupt_or_foreign_files_are_misses(fresh, tmp_path):
     assert store.get("mpm-fit", "key") == flight
 
 
+def test_a_directory_removed_while_running_is_made_again(fresh, tmp_path):
+    import shutil
+
+    store = cache.FileStore(tmp_path / "c")
+    store.put("zero", "a", 0.001)  # makes the directory, which the store then takes as there
+    shutil.rmtree(tmp_path / "c")  # the user clears the cache under a long-running batch
+    store.put("zero", "b", 0.002)  # fails once, uncached
+    store.put("zero", "c", 0.003)
+    assert store.get("zero", "c") == 0.003
+
+
 def test_unwritable_directory_is_no_error(fresh, tmp_path):
     blocker = tmp_path / "file"
     blocker.write_text("not a directory", encoding="utf-8")

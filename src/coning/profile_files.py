@@ -14,11 +14,16 @@ DEFAULT_PROFILE = "paper-308-168"
 
 
 def user_dir() -> Path:
+    return Path(_user_dir_text())
+
+
+def _user_dir_text() -> str:
     base = os.environ.get("XDG_CONFIG_HOME") or os.path.join(os.path.expanduser("~"), ".config")
-    return Path(base) / "coning" / "profiles"
+    return os.path.join(base, "coning", "profiles")
 
 
 BUNDLED = Path(__file__).absolute().parent / "profiles"  # package data (pyproject.toml)
+_BUNDLED_TEXT = str(BUNDLED)
 
 
 def bundled_names() -> list[str]:
@@ -105,16 +110,13 @@ def read_text(ref: str | None) -> tuple[str, str]:
         return str(Path(ref)), _read_file(Path(ref), shown)
     if len(ref.encode("utf-8", "replace")) > MAX_REF:
         raise ProfileError([f"{shown}: no such profile (the name is too long for a file)"])
-    user = user_dir() / f"{ref}.toml"
-    try:
-        is_user = user.is_file()
-    except OSError:
-        is_user = False
-    if is_user:
-        return str(user), _read_file(user, str(user))
+    user = os.path.join(_user_dir_text(), f"{ref}.toml")  # paths as strings here: a request's hot path
+    if os.path.isfile(user):  # False for a path that cannot be looked at too
+        path = Path(user)
+        return str(path), _read_file(path, str(path))
     if ref in bundled_names():
-        res = BUNDLED / f"{ref}.toml"
-        return f"bundled:{ref}", res.read_text(encoding="utf-8")
+        with open(os.path.join(_BUNDLED_TEXT, f"{ref}.toml"), encoding="utf-8") as fh:
+            return f"bundled:{ref}", fh.read()
     names = bundled_names()
     close = close_match(ref, names + user_names())
     hint = f" Did you mean {close[0]!r}?" if close else ""

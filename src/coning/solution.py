@@ -165,6 +165,9 @@ def _dynamic_along(resolved: Case, wanted: set) -> tuple[DynamicRow, ...] | None
     grid = {k * GROWTH_STEP for k in range(int(last / GROWTH_STEP) + 1)}
     try:
         mdl = resolved.model
+        at_muzzle = mdl.values()(resolved.muzzle.mach)
+        if at_muzzle.cmq_cmad is None or at_muzzle.cmpa is None:  # known at every Mach or at none: no flight
+            return None
         out, growth, prev = [], 0.0, None
         for row, here in _conditions_along(resolved, sorted(wanted | grid | {0.0})):
             st = _stab.analyse(mdl, **here)

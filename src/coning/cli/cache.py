@@ -152,6 +152,8 @@ class FileStore:
         self.root = root
         self._state = None
         self._blake2b = None
+        self._made = False  # the directory exists (made or found by a put of this process)
+        self.found_by = None  # the environment ``install`` found ``root`` from
 
     def _name(self, kind: str, key: str) -> tuple[Path, str]:
         if self._state is None:
@@ -184,11 +186,14 @@ class FileStore:
         tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
         try:
             text = json.dumps({"id": digest, "kind": kind, "value": ENCODE[kind](value)})
-            self.root.mkdir(parents=True, exist_ok=True)
+            if not self._made:
+                self.root.mkdir(parents=True, exist_ok=True)
+                self._made = True
             with open(tmp, "w", encoding="utf-8") as fh:
                 fh.write(text)
             os.replace(tmp, path)
         except (OSError, TypeError, ValueError):
+            self._made = False  # the directory may have gone: the next put makes it again
             try:
                 os.unlink(tmp)
             except OSError:
@@ -203,6 +208,11 @@ def install() -> None:
     if os.environ.get(SWITCH_ENV, "").strip().lower() in ("off", "0", "no", "false"):
         memo.STORE = None
         return
+    where = (os.environ.get(CACHE_ENV), os.environ.get("XDG_CACHE_HOME"), os.environ.get("HOME"))
+    store = memo.STORE
+    if isinstance(store, FileStore) and store.found_by == where:  # each request of a batch: the same place
+        return
     root = directory()
-    if not (isinstance(memo.STORE, FileStore) and memo.STORE.root == root):
+    if not (isinstance(store, FileStore) and store.root == root):
         memo.STORE = FileStore(root)
+    memo.STORE.found_by = where
