@@ -15,7 +15,7 @@ import pytest
 
 from conftest import _command
 from coning import cli
-from coning.cli import batch
+from coning.cli import batch_line as batch
 
 GOOD = json.dumps({"id": "ok", "args": ["twist"]})
 DEEP = 1000

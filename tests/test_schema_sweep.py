@@ -12,7 +12,7 @@ from pathlib import Path
 import pytest
 
 from coning import cli
-from coning.cli import batch
+from coning.cli import batch_line as batch
 from coning.cli.common import command_words, takes_json
 from coning.output import schemas
 

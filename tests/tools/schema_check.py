@@ -515,7 +515,7 @@ def sweep_profiles(scratch: Path) -> list[str]:
 
 def _predicted(prof: str, units: str, ranges: str) -> list[dict]:
     """The profile's table rows at ``ranges``, as ``coning table`` gives them."""
-    from coning.cli import batch
+    from coning.cli import batch_line as batch
 
     doc, code, _ = batch.run(["table", prof, "--range", ranges, "--units", units])
     if code:
@@ -525,7 +525,7 @@ def _predicted(prof: str, units: str, ranges: str) -> list[dict]:
 
 def _subsonic(prof: str, units: str, *flags: str) -> tuple[str, float]:
     """(a range where the bullet flies below Mach 0.9, the elevation there in mil): a ``true drag`` sample."""
-    from coning.cli import batch
+    from coning.cli import batch_line as batch
 
     unit = "yd" if units == "imperial" else "m"
     doc, code, _ = batch.run(["table", prof, "--range", "500:2500:100", *flags, "--units", units])
@@ -701,7 +701,7 @@ BAD_REQUESTS = ['{"id": 1, "args": ["table", "--range", "x"]}', "not json"]
 def documents(scratch: Path, with_sweep: bool = True) -> list[tuple[str, dict]]:
     """(sample, document) for every sample (and every command line of the sweep), run in-process as
     ``coning batch`` runs a request."""
-    from coning.cli import batch
+    from coning.cli import batch_line as batch
 
     prepare(scratch)
 
