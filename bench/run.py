@@ -295,6 +295,12 @@ def startup_phases(env: dict, runs: int = 9) -> dict:
     return out
 
 
+def _default_jobs() -> int:
+    from coning.cli.batch_pool import default_jobs
+
+    return default_jobs()
+
+
 def batch_requests(env: dict, n: int) -> dict:
     """``n`` varied requests in one ``coning batch`` against ``n`` separate runs: documents and cost."""
     profiles = ["paper-308-168", "m118lr-175", "6.5cm-140-eldm", "223-77-smk", "338lm-300-smk"]
@@ -312,6 +318,12 @@ def batch_requests(env: dict, n: int) -> dict:
             args = ["drift", name, "--range", "1000"]
         requests.append(args)
     lines = "".join(json.dumps({"id": k, "args": a}) + "\n" for k, a in enumerate(requests))
+    # the same requests in one process (--jobs 1), from a copy of the file cache as the default run finds it
+    cache_copy = os.path.join(_scratch("coning-bench-cache-copy-"), "cache")
+    if os.path.isdir(env.get("CONING_CACHE_DIR", "")):
+        shutil.copytree(env["CONING_CACHE_DIR"], cache_copy)
+    one_env = dict(env, CONING_CACHE_DIR=cache_copy)
+    wall_one, cpu_one, _, out_one = _run_child(CONING + ["batch", "--jobs", "1"], one_env, stdin=lines)
     wall, cpu, code, out = _run_child(CONING + ["batch"], env, stdin=lines)
     answers = [json.loads(line) for line in out.splitlines()]
     # the start-up and the first request alone: what the other n - 1 cost beyond them is a request's own cost
@@ -335,6 +347,10 @@ def batch_requests(env: dict, n: int) -> dict:
         "differ": differ[:10],
         "batch_ms_per_request": wall / n * 1e3,
         "batch_cpu_ms_per_request": cpu / n * 1e3,
+        "jobs": _default_jobs(),
+        "one_process_ms_per_request": wall_one / n * 1e3,  # --jobs 1
+        "one_process_cpu_ms_per_request": cpu_one / n * 1e3,
+        "one_process_same_documents": out_one == out,
         # per request beyond the first, the process's start-up excluded (the same run less a run of one request)
         "batch_marginal_ms_per_request": (wall - wall_1) / max(n - 1, 1) * 1e3,
         "batch_marginal_cpu_ms_per_request": (cpu - cpu_1) / max(n - 1, 1) * 1e3,
@@ -443,10 +459,13 @@ def evaluate(single: dict | None, batch_res: dict | None, cli_res: dict, request
         targets.append(
             {
                 "target": f"coning batch: {requests['requests']} requests give the documents of as many separate runs",
-                "measured": "the same"
-                if requests["same_documents"]
-                else f"{len(requests['differ'])}+ differ (ids {requests['differ']})",
-                "pass": requests["same_documents"],
+                "measured": (
+                    "the same"
+                    if requests["same_documents"]
+                    else f"{len(requests['differ'])}+ differ (ids {requests['differ']})"
+                )
+                + ("; --jobs 1 the same" if requests["one_process_same_documents"] else "; --jobs 1 DIFFERS"),
+                "pass": requests["same_documents"] and requests["one_process_same_documents"],
             }
         )
         targets.append(
@@ -462,10 +481,11 @@ def evaluate(single: dict | None, batch_res: dict | None, cli_res: dict, request
         targets.append(
             {
                 "target": f"coning batch: a request in at most {TARGETS['batch_request_ms']:g} ms",
-                "measured": f"{per:.2f} ms ({per / TARGETS['batch_request_ms']:.2f}x the target; CPU "
-                f"{requests['batch_cpu_ms_per_request']:.2f} ms; beyond the start-up "
+                "measured": f"{per:.2f} ms with {requests['jobs']} worker(s) ({per / TARGETS['batch_request_ms']:.2f}x "
+                f"the target; CPU {requests['batch_cpu_ms_per_request']:.2f} ms; beyond the start-up "
                 f"{requests['batch_marginal_ms_per_request']:.2f} ms, CPU "
-                f"{requests['batch_marginal_cpu_ms_per_request']:.2f} ms)",
+                f"{requests['batch_marginal_cpu_ms_per_request']:.2f} ms); in one process (--jobs 1) "
+                f"{requests['one_process_ms_per_request']:.2f} ms",
                 "pass": per <= TARGETS["batch_request_ms"],
             }
         )
@@ -569,11 +589,14 @@ def print_report(res: dict) -> None:
     if rq:
         print(
             f"\nconing batch, {rq['requests']} requests (tables, jumps, drifts over the bundled profiles) against "
-            f"as many separate runs: {rq['batch_ms_per_request']:.1f} ms per request in one process "
-            f"(CPU {rq['batch_cpu_ms_per_request']:.1f}; beyond the start-up {rq['batch_marginal_ms_per_request']:.1f}, "
-            f"CPU {rq['batch_marginal_cpu_ms_per_request']:.1f}), {rq['separate_ms_per_request']:.1f} ms per separate run "
+            f"as many separate runs: {rq['batch_ms_per_request']:.2f} ms per request in one batch with its "
+            f"default {rq['jobs']} worker(s) (CPU {rq['batch_cpu_ms_per_request']:.2f}; beyond the start-up "
+            f"{rq['batch_marginal_ms_per_request']:.2f}, CPU {rq['batch_marginal_cpu_ms_per_request']:.2f}); "
+            f"{rq['one_process_ms_per_request']:.2f} ms in one process (--jobs 1, CPU "
+            f"{rq['one_process_cpu_ms_per_request']:.2f}); {rq['separate_ms_per_request']:.1f} ms per separate run "
             f"(CPU {rq['separate_cpu_ms_per_request']:.1f}); documents "
             + ("the same" if rq["same_documents"] else f"DIFFER at {rq['differ']}")
+            + ("" if rq["one_process_same_documents"] else "; --jobs 1 DIFFERS from the default")
         )
     sd = res.get("sixdof")
     if sd:
