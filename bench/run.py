@@ -301,8 +301,9 @@ def _default_jobs() -> int:
     return default_jobs()
 
 
-def batch_requests(env: dict, n: int) -> dict:
-    """``n`` varied requests in one ``coning batch`` against ``n`` separate runs: documents and cost."""
+def batch_requests(env: dict, n: int, rounds: int = 7) -> dict:
+    """``n`` varied requests in one ``coning batch`` against ``n`` separate runs: documents and cost (the
+    batch's medians of ``rounds`` runs)."""
     profiles = ["paper-308-168", "m118lr-175", "6.5cm-140-eldm", "223-77-smk", "338lm-300-smk"]
     requests = []
     for k in range(n):
@@ -318,17 +319,31 @@ def batch_requests(env: dict, n: int) -> dict:
             args = ["drift", name, "--range", "1000"]
         requests.append(args)
     lines = "".join(json.dumps({"id": k, "args": a}) + "\n" for k, a in enumerate(requests))
-    # the same requests in one process (--jobs 1), from a copy of the file cache as the default run finds it
-    cache_copy = os.path.join(_scratch("coning-bench-cache-copy-"), "cache")
-    if os.path.isdir(env.get("CONING_CACHE_DIR", "")):
-        shutil.copytree(env["CONING_CACHE_DIR"], cache_copy)
-    one_env = dict(env, CONING_CACHE_DIR=cache_copy)
-    wall_one, cpu_one, _, out_one = _run_child(CONING + ["batch", "--jobs", "1"], one_env, stdin=lines)
-    wall, cpu, code, out = _run_child(CONING + ["batch"], env, stdin=lines)
+    # Each run starts from a copy of the file cache as the batch finds it here (the start-up runs filled it for
+    # the default profile only): the batch with its default workers and in one process (--jobs 1), in turn,
+    # ``rounds`` times; the medians. One run of 200 requests lasts a third of a second, so one run is noise.
+    snapshot = env.get("CONING_CACHE_DIR", "")
+
+    def fresh_env() -> dict:
+        copy = os.path.join(_scratch("coning-bench-cache-copy-"), "cache")
+        if os.path.isdir(snapshot):
+            shutil.copytree(snapshot, copy)
+        return dict(env, CONING_CACHE_DIR=copy)
+
+    runs = {"default": [], "one": []}
+    outs = {"default": set(), "one": set()}
+    for _ in range(rounds):
+        for mode, flags in (("default", []), ("one", ["--jobs", "1"])):
+            wall_k, cpu_k, code, out_k = _run_child(CONING + ["batch", *flags], fresh_env(), stdin=lines)
+            runs[mode].append((wall_k, cpu_k))
+            outs[mode].add(out_k)
+    wall, cpu = (statistics.median(col) for col in zip(*runs["default"]))
+    wall_one, cpu_one = (statistics.median(col) for col in zip(*runs["one"]))
+    out = next(iter(outs["default"]))
     answers = [json.loads(line) for line in out.splitlines()]
     # the start-up and the first request alone: what the other n - 1 cost beyond them is a request's own cost
     first = "".join(lines.splitlines(keepends=True)[:1])
-    alone = [_run_child(CONING + ["batch"], env, stdin=first)[:2] for _ in range(3)]
+    alone = [_run_child(CONING + ["batch"], fresh_env(), stdin=first)[:2] for _ in range(rounds)]
     wall_1 = statistics.median(w for w, _ in alone)
     cpu_1 = statistics.median(c for _, c in alone)
     t0 = time.perf_counter()
@@ -350,7 +365,10 @@ def batch_requests(env: dict, n: int) -> dict:
         "jobs": _default_jobs(),
         "one_process_ms_per_request": wall_one / n * 1e3,  # --jobs 1
         "one_process_cpu_ms_per_request": cpu_one / n * 1e3,
-        "one_process_same_documents": out_one == out,
+        "one_process_same_documents": len(outs["default"]) == 1 and outs["one"] == outs["default"],
+        "rounds": rounds,
+        "batch_ms_per_request_runs": sorted(w / n * 1e3 for w, _ in runs["default"]),
+        "one_process_ms_per_request_runs": sorted(w / n * 1e3 for w, _ in runs["one"]),
         # per request beyond the first, the process's start-up excluded (the same run less a run of one request)
         "batch_marginal_ms_per_request": (wall - wall_1) / max(n - 1, 1) * 1e3,
         "batch_marginal_cpu_ms_per_request": (cpu - cpu_1) / max(n - 1, 1) * 1e3,
@@ -589,7 +607,8 @@ def print_report(res: dict) -> None:
     if rq:
         print(
             f"\nconing batch, {rq['requests']} requests (tables, jumps, drifts over the bundled profiles) against "
-            f"as many separate runs: {rq['batch_ms_per_request']:.2f} ms per request in one batch with its "
+            f"as many separate runs (the batch's medians of {rq['rounds']} runs, each from the same file cache): "
+            f"{rq['batch_ms_per_request']:.2f} ms per request in one batch with its "
             f"default {rq['jobs']} worker(s) (CPU {rq['batch_cpu_ms_per_request']:.2f}; beyond the start-up "
             f"{rq['batch_marginal_ms_per_request']:.2f}, CPU {rq['batch_marginal_cpu_ms_per_request']:.2f}); "
             f"{rq['one_process_ms_per_request']:.2f} ms in one process (--jobs 1, CPU "
