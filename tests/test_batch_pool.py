@@ -119,16 +119,22 @@ def test_a_request_that_writes_is_there_for_the_lines_after_it(tmp_path):
     assert answers["1"] == answers["2"]
 
 
-def test_answers_come_as_the_requests_do(tmp_path):
-    """A program may keep one batch open and wait for each answer before it writes the next request."""
-    marker = uuid.uuid4().hex
-    p = subprocess.Popen(
+def _open(tmp_path, marker: str, **popen) -> subprocess.Popen:
+    """``coning batch --jobs 2`` running, its input and output pipes held by the test."""
+    return subprocess.Popen(
         [*_command(), "batch", "--jobs", "2"],
         stdin=subprocess.PIPE,
         stdout=subprocess.PIPE,
         env=_env(tmp_path, marker),
         cwd=tmp_path,
+        **popen,
     )
+
+
+def test_answers_come_as_the_requests_do(tmp_path):
+    """A program may keep one batch open and wait for each answer before it writes the next request."""
+    marker = uuid.uuid4().hex
+    p = _open(tmp_path, marker)
     try:
         for k, args in enumerate([["twist"], ["jump", "--wind", "5"], ["profile", "list"], ["twist"]]):
             p.stdin.write(_lines([{"id": k, "args": args}]))
@@ -159,15 +165,7 @@ def test_a_reader_that_goes_away_leaves_no_worker_behind(tmp_path):
 
 def test_ctrl_c_ends_the_batch_and_its_workers(tmp_path):
     marker = uuid.uuid4().hex
-    p = subprocess.Popen(
-        [*_command(), "batch", "--jobs", "2"],
-        stdin=subprocess.PIPE,
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        env=_env(tmp_path, marker),
-        cwd=tmp_path,
-        start_new_session=True,  # its own process group, as a terminal's foreground job
-    )
+    p = _open(tmp_path, marker, stderr=subprocess.PIPE, start_new_session=True)  # its own group, as a terminal job
     try:
         p.stdin.write(_lines([{"id": 1, "args": ["twist"]}, {"id": 2, "args": ["jump", "--wind", "5"]}]))
         p.stdin.flush()
