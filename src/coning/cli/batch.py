@@ -33,7 +33,7 @@ def batch_cmd(
         ),
     ] = None,
 ):
-    """Run many requests in one process: newline-delimited JSON on stdin, one JSON line out per request.
+    """Run many requests in one run: newline-delimited JSON on stdin, one JSON line out per request, in order.
 
     Each input line is {"id": ANY, "args": ["table", "m118lr-175", "--range", "1000"]}, the command line a
     user would type; each output line is the document that command prints with --format json, plus "id",
