@@ -213,3 +213,34 @@ def test_the_line_reader_reads_as_one_process_does(monkeypatch):
         assert got == expected
 
     check()
+
+
+def test_no_process_to_fork_is_answered_by_the_batch_itself(tmp_path, monkeypatch):
+    """When the system will not fork (a limit on processes), every request is answered as in one process."""
+    import io
+    import sys
+
+    monkeypatch.setenv("XDG_CONFIG_HOME", str(tmp_path / "config"))
+
+    def no_fork():
+        raise BlockingIOError(11, "Resource temporarily unavailable")
+
+    requests = [{"id": 1, "args": ["twist"]}, "not json", {"id": 3, "args": ["jump", "--wind", "5"]}]
+    (tmp_path / "in").write_bytes(_lines(requests))
+    answers = {}
+    for label, fork in (("one process", None), ("no fork", no_fork)):
+        if fork is not None:
+            monkeypatch.setattr(os, "fork", fork)
+        out = tmp_path / f"out-{len(answers)}"
+        with open(tmp_path / "in", "rb") as stdin, open(out, "w", encoding="utf-8") as stdout:
+            monkeypatch.setattr(sys, "stdin", io.TextIOWrapper(stdin, encoding="utf-8"))
+            monkeypatch.setattr(sys, "stdout", stdout)
+            if fork is None:  # the reference: one process
+                from coning import cli
+
+                code = cli.main(["batch", "--jobs", "1"])
+            else:
+                code = batch_pool.serve(True, 2, True, ("table", "stability", "twist", "jump", "drift"))
+        answers[label] = (code, out.read_text(encoding="utf-8"))
+    assert answers["no fork"] == answers["one process"]
+    assert answers["no fork"][0] == 2 and len(answers["no fork"][1].splitlines()) == 3

@@ -132,7 +132,12 @@ class _Worker:
         self.answers, answers_w = os.pipe()
         sys.stdout.flush()
         sys.stderr.flush()
-        self.pid = os.fork()
+        try:
+            self.pid = os.fork()
+        except OSError:  # no process to be had (a limit on processes, memory): the caller answers the line
+            for fd in (requests_r, self.requests, self.answers, answers_w):
+                os.close(fd)
+            raise
         if self.pid == 0:  # the worker: never returns
             for fd in (self.requests, self.answers, *others):
                 os.close(fd)
@@ -229,7 +234,12 @@ class _Pool:
         w = self.workers[k]
         if w is None:
             others = [fd for o in self.workers if o is not None for fd in (o.requests, o.answers)]
-            w = self.workers[k] = _Worker(k, others)
+            try:
+                w = self.workers[k] = _Worker(k, others)
+            except OSError:  # no worker could be forked: this process answers the request, as one process does
+                doc, exit_code, notes = run_line(entry.line, entry.number)
+                entry.answer, entry.sent = (_dumps(doc, entry.number), exit_code, notes), True
+                return
             self.selector.register(w.answers, selectors.EVENT_READ, ("answers", k))
         w.to_send += (json.dumps([entry.number, entry.line]) + "\n").encode()
         w.waiting.add(entry.number)
