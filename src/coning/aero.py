@@ -83,7 +83,13 @@ LIFT_ESTIMATE_FLOOR = 1.2  # Mach: the geometry CLα is Boatright & Ruiz's super
 
 
 def _typical_cm_alpha_shape(mach: float, muzzle_mach: float) -> float:
-    return _column_at(*TYPICAL_CM_ALPHA, mach) / _column_at(*TYPICAL_CM_ALPHA, muzzle_mach)
+    return _cm_alpha_shape_line(muzzle_mach)(mach)
+
+
+def _cm_alpha_shape_line(muzzle_mach: float):
+    """``mach -> _typical_cm_alpha_shape(mach, muzzle_mach)``, the value at the muzzle found once."""
+    at_muzzle = _column_at(*TYPICAL_CM_ALPHA, muzzle_mach)
+    return lambda mach: _column_at(*TYPICAL_CM_ALPHA, mach) / at_muzzle
 
 
 @dataclass(frozen=True)
@@ -155,11 +161,21 @@ def lift_slope_estimate(g: Geometry, mach: float) -> float:
     dependence of McCoy's measured CLα for the .308 168 gr SMK (MEB Table 9.2, ``TYPICAL_CL_ALPHA``: the
     transonic dip to 1.30 at Mach 0.95, 1.75 at Mach 0), scaled to the estimate at Mach 1.2, as CMα and Clp
     borrow that bullet's curves when nothing is measured."""
-    if mach >= LIFT_ESTIMATE_FLOOR:
-        return 1.974 + 0.921 * math.sqrt(mach * mach - 1.0) / full_nose_length(g)
-    return lift_slope_estimate(g, LIFT_ESTIMATE_FLOOR) * (
-        _column_at(*TYPICAL_CL_ALPHA, mach) / _column_at(*TYPICAL_CL_ALPHA, LIFT_ESTIMATE_FLOOR)
-    )
+    return lift_slope_line(g)(mach)
+
+
+def lift_slope_line(g: Geometry):
+    """``mach -> lift_slope_estimate(g, mach)``, the shape's constants (L_FN, the value at Mach 1.2) found once."""
+    lfn = full_nose_length(g)
+    floor_value = 1.974 + 0.921 * math.sqrt(LIFT_ESTIMATE_FLOOR * LIFT_ESTIMATE_FLOOR - 1.0) / lfn
+    floor_shape = _column_at(*TYPICAL_CL_ALPHA, LIFT_ESTIMATE_FLOOR)
+
+    def cl_alpha(mach: float) -> float:
+        if mach >= LIFT_ESTIMATE_FLOOR:
+            return 1.974 + 0.921 * math.sqrt(mach * mach - 1.0) / lfn
+        return floor_value * (_column_at(*TYPICAL_CL_ALPHA, mach) / floor_shape)
+
+    return cl_alpha
 
 
 def aspect_ratio(g: Geometry, length_cal: float) -> float:
@@ -169,8 +185,17 @@ def aspect_ratio(g: Geometry, length_cal: float) -> float:
 
 def yaw_drag_estimate(g: Geometry, length_cal: float, mach: float, cl_alpha: float) -> float:
     """``CDα² = 1.33 (1.41 - 0.18M)(9.825 - 3.95M + (0.1458M - 0.1594) CLα^2 AR)``."""
+    return yaw_drag_line(g, length_cal)(mach, cl_alpha)
+
+
+def yaw_drag_line(g: Geometry, length_cal: float):
+    """``(mach, CLα) -> yaw_drag_estimate(g, length_cal, mach, CLα)``, the aspect ratio found once."""
     ar = aspect_ratio(g, length_cal)
-    return 1.33 * (1.41 - 0.18 * mach) * (9.825 - 3.95 * mach + (0.1458 * mach - 0.1594) * cl_alpha**2 * ar)
+
+    def cd_alpha2(mach: float, cl_alpha: float) -> float:
+        return 1.33 * (1.41 - 0.18 * mach) * (9.825 - 3.95 * mach + (0.1458 * mach - 0.1594) * cl_alpha**2 * ar)
+
+    return cd_alpha2
 
 
 def damping_estimate(bullet: Bullet) -> tuple[float, float] | None:
@@ -425,39 +450,46 @@ def _values_fn(model: AeroModel):
         if line_cmpa is None:
             line_cmpa = lambda m: scale[1] * typical_cmpa(m)  # noqa: E731
     cd0_line = line_cd0 if line_cd0 is not None else drag_cd0_line(bullet)
-    cm_miller, muzzle_mach = model.cm_alpha_miller, model.muzzle_mach
-    length_cal = bullet.length_cal
+    cm_miller = model.cm_alpha_miller
     typical_clp = _tabulated(*TYPICAL_CLP)
+    # the estimates' constants of the shape found once (each estimate is still its own function, above)
+    cla_estimate = lift_slope_line(g) if line_cla is None and g is not None else None
+    cda2_estimate = yaw_drag_line(g, bullet.length_cal) if line_cda2 is None and g is not None else None
+    cma_shape = _cm_alpha_shape_line(model.muzzle_mach) if line_cma is None else None
+    make = tuple.__new__  # as the named tuple's own __new__ makes it, without its call (once a stage)
 
     def values(mach: float) -> AeroValues:
         if line_cla is not None:
             cla = line_cla(mach)
-        elif g is not None:
-            cla = lift_slope_estimate(g, mach)
+        elif cla_estimate is not None:
+            cla = cla_estimate(mach)
         else:
             raise AeroInputError(
                 "the lift slope CLα is unknown: give [bullet.aero] mach and cl_alpha, or [bullet.geometry] "
                 "(ogive_length, meplat_diameter, base_diameter, boattail_length, rtr)"
             )
-        cma = line_cma(mach) if line_cma is not None else cm_miller * _typical_cm_alpha_shape(mach, muzzle_mach)
+        cma = line_cma(mach) if line_cma is not None else cm_miller * cma_shape(mach)
         cda2 = (
             line_cda2(mach)
             if line_cda2 is not None
-            else yaw_drag_estimate(g, length_cal, mach, cla)
-            if g is not None
+            else cda2_estimate(mach, cla)
+            if cda2_estimate is not None
             else None
         )
-        return AeroValues(
-            cd0_line(mach),
-            cla,
-            cma,
-            cda2,
-            line_cmq(mach) if line_cmq is not None else None,
-            line_clp(mach) if line_clp is not None else typical_clp(mach),
-            line_cmpa(mach) if line_cmpa is not None else None,
-            line_cnpa(mach) if line_cnpa is not None else 0.0,
-            ix,
-            iy,
+        return make(
+            AeroValues,
+            (
+                cd0_line(mach),
+                cla,
+                cma,
+                cda2,
+                line_cmq(mach) if line_cmq is not None else None,
+                line_clp(mach) if line_clp is not None else typical_clp(mach),
+                line_cmpa(mach) if line_cmpa is not None else None,
+                line_cnpa(mach) if line_cnpa is not None else 0.0,
+                ix,
+                iy,
+            ),
         )
 
     _VALUES[id(model)] = values
@@ -482,19 +514,24 @@ def _merged_values(merged, measured: list[str], model: AeroModel, bullet: Bullet
     typical_clp = _tabulated(*TYPICAL_CLP)
     ix, iy = model.ix, model.iy
 
+    make = tuple.__new__  # as the named tuple's own __new__ makes it, without its call (the 6-DoF: once a stage)
+
     def values(mach: float) -> AeroValues:
         v = merged(mach)
-        return AeroValues(
-            v[i_cd0] if i_cd0 >= 0 else cd0_line(mach),
-            v[i_cla],
-            v[i_cma],
-            v[i_cda2],
-            v[i_cmq] if i_cmq >= 0 else None,
-            v[i_clp] if i_clp >= 0 else typical_clp(mach),
-            v[i_cmpa] if i_cmpa >= 0 else None,
-            v[i_cnpa] if i_cnpa >= 0 else 0.0,
-            ix,
-            iy,
+        return make(
+            AeroValues,
+            (
+                v[i_cd0] if i_cd0 >= 0 else cd0_line(mach),
+                v[i_cla],
+                v[i_cma],
+                v[i_cda2],
+                v[i_cmq] if i_cmq >= 0 else None,
+                v[i_clp] if i_clp >= 0 else typical_clp(mach),
+                v[i_cmpa] if i_cmpa >= 0 else None,
+                v[i_cnpa] if i_cnpa >= 0 else 0.0,
+                ix,
+                iy,
+            ),
         )
 
     return values

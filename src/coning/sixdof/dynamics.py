@@ -60,17 +60,22 @@ def aero_from_model(model) -> tuple[Callable[[float], Aero], dict[str, str]]:
     values = model.values()
     cd0_of = drag_cd0_line(bullet)
 
+    make = tuple.__new__  # an Aero made as namedtuple's own __new__ makes it, without its call (once a stage)
+
     def at(mach: float) -> Aero:
         c = values(mach)
-        return Aero(
-            cd0_of(mach),
-            c.cd_alpha2 or 0.0,
-            c.cl_alpha,
-            c.cm_alpha,
-            c.cmq_cmad or 0.0,
-            c.clp or 0.0,
-            c.cmpa or 0.0,
-            c.cnpa,
+        return make(
+            Aero,
+            (
+                cd0_of(mach),
+                c.cd_alpha2 or 0.0,
+                c.cl_alpha,
+                c.cm_alpha,
+                c.cmq_cmad or 0.0,
+                c.clp or 0.0,
+                c.cmpa or 0.0,
+                c.cnpa,
+            ),
         )
 
     return at, _aero_notes(model)
