@@ -136,6 +136,19 @@ def test_measured_model_values_are_the_columns():
             assert getattr(v, column) == line(m), (column, m)
 
 
+def test_sixdof_measured_coefficients_are_the_models(monkeypatch):
+    """The 6-DoF's coefficients of a bullet whose every coefficient is a measured column (the paper's: one
+    search of its columns a stage) are those of the model's general function, to the bit."""
+    prof = profile.load("paper-308-168")
+    model = solution.model(prof)
+    fast, notes = sixdof.aero_from_model(model)
+    monkeypatch.setattr(aero, "measured_columns", lambda *a: None)  # the general function
+    general, general_notes = sixdof.aero_from_model(model)
+    assert fast.__name__ == "at_measured" and general.__name__ == "at" and notes == general_notes
+    for m in [0.01 * k for k in range(400)] + list(prof.bullet.aero.mach):
+        assert repr(fast(m)) == repr(general(m)), m  # repr: a -0.0 would tell
+
+
 def test_a_shortened_flight_is_the_flight_to_fewer_ranges():
     """``trajectory.shortened``: the rows and Mach events of a flight to farther ranges, cut at the last range of
     fewer, are the shorter flight's own, to the last bit (the drift tables of a batch reuse them)."""

@@ -422,6 +422,16 @@ def merged_lines(lines: list):
     return at
 
 
+def measured_columns(model: AeroModel, names: tuple[str, ...]):
+    """``mach -> [each of names' value]`` when every one of ``names`` is a measured column of the model's table
+    (``merged_lines``: each value its own column's, to the bit, as ``AeroModel.values`` gives it), else None
+    (an integrator that asks at every stage takes only what it needs, in one search)."""
+    lines, _ = _sources(model)
+    if not all(lines.get(n) is not None for n in names):
+        return None
+    return merged_lines([lines[n] for n in names])
+
+
 def _values_fn(model: AeroModel):
     """The function behind ``AeroModel.at`` and ``AeroModel.values``: each coefficient from its one source
     (a measured column's broken line, else the estimate), the lookups done once."""

@@ -43,6 +43,9 @@ Aero = namedtuple("Aero", "cd0 cd_alpha2 cl_alpha cm_alpha cmq_cmad clp cmpa cnp
 VACUUM = Aero(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
 
 
+# The coefficients of ``Aero`` after CD0 (the point mass's drag) that a measured table may hold, in its order.
+MEASURED_6DOF = ("cd_alpha2", "cl_alpha", "cm_alpha", "cmq_cmad", "clp", "cmpa")
+
 POINT_MASS_DRAG = "the point-mass drag (the profile's drag model and BC, or its custom table)"
 
 
@@ -54,13 +57,25 @@ def aero_from_model(model) -> tuple[Callable[[float], Aero], dict[str, str]]:
     The zero-yaw drag is the point mass's (``aero.drag_cd0``), not a measured CD0 column: the 6-DoF, the
     point mass and the modified point mass fly one drag, so what separates them is the angular motion alone.
     (The paper's bullet has McCoy's measured CD0, up to 6 % from its G7 BC; the coning-theory formulas use it.)"""
-    from ..aero import drag_cd0_line
+    from ..aero import damping_estimate, drag_cd0_line, measured_columns
 
     bullet = model.bullet
     values = model.values()
     cd0_of = drag_cd0_line(bullet)
-
     make = tuple.__new__  # an Aero made as namedtuple's own __new__ makes it, without its call (once a stage)
+    has_cnpa = measured_columns(model, ("cnpa",)) is not None
+    measured = (
+        measured_columns(model, (*MEASURED_6DOF, *(("cnpa",) if has_cnpa else ())))
+        if damping_estimate(bullet) is None
+        else None
+    )
+    if measured is not None:  # every coefficient a measured column (the paper's bullet): one search a stage
+
+        def at_measured(mach: float) -> Aero:
+            v = measured(mach)
+            return make(Aero, (cd0_of(mach), v[0], v[1], v[2], v[3], v[4], v[5], v[6] if has_cnpa else 0.0))
+
+        return at_measured, _aero_notes(model)
 
     def at(mach: float) -> Aero:
         c = values(mach)
