@@ -407,6 +407,46 @@ def _scf_fit_rows(sh: _traj.Shot, elevation: float, fallback: float | None) -> t
         return _traj.solve(flat, reached or [fallback], elevation, events=False).rows
 
 
+def _scf_fit_of(sh, calm, mdl, key_sh, key_mdl, elevation, flown, spin, sign, scale, fit_only, load_only=False):
+    """(the ScF fitted to the modified point mass's drift, ``ScfFit`` or None; the MPM's rows by range) for
+    ``drift``; ``load_only``: None for a bullet that stops before the fit's grid, whose fit depends on the
+    ranges asked for (``flown``), not on the load alone."""
+    # The fit's grid does not depend on the ranges asked for: one value per load; only a bullet that stops
+    # before 150 yd falls back to the farthest range asked for, remembered with it.
+    key_fit = f"{key_sh} {elevation!r}"
+    fit_rows = _memo.remember("scf-fit-rows", key_fit, lambda: _scf_fit_rows(sh, elevation, None))
+    if not fit_rows:
+        if load_only:
+            return None, {}
+        fit_rows = _memo.remember(
+            "scf-fit-rows", f"{key_fit} {flown[-1]!r}", lambda: _scf_fit_rows(sh, elevation, flown[-1])
+        )
+    fit_at = [row.range for row in fit_rows]
+    # The ScF alone (the "mpm" method not asked for) needs the fit's ranges only: the same flight for every
+    # table of the load, whatever its ranges.
+    mpm_ranges = sorted(set(fit_at) if fit_only else set(flown) | set(fit_at))
+    flight = _memo.remember(  # the file cache keeps the fit's own flight: one per load
+        "mpm-fit" if mpm_ranges == fit_at else "mpm-rows",
+        f"{calm!r} {key_mdl} {mpm_ranges!r} {spin!r} {sign!r} {elevation!r} {scale!r}",
+        lambda: _fly_mpm(calm, mdl, mpm_ranges, spin, sign, elevation, scale),
+    )
+    flown_mpm = {row.range: row for row in flight.rows}
+    fit_drops = [row.drop_bore for row in fit_rows]
+    fit_drifts = [sign * flown_mpm[x].windage for x in fit_at]
+    ratios = [sd / abs(d) for sd, d in zip(fit_drifts, fit_drops) if abs(d) > 1e-6]
+    if not ratios:
+        return None, flown_mpm
+    fit = ScfFit(
+        value=_drift.fit_scf(fit_drops, fit_drifts),
+        start=fit_at[0],
+        end=fit_at[-1],
+        low=min(ratios),
+        high=max(ratios),
+        samples=len(ratios),
+    )
+    return fit, flown_mpm
+
+
 def scf_source(scf) -> str:
     """The kind of an ScF choice, "mpm", "firing-point" or "given" (a number); InputError otherwise."""
     if isinstance(scf, str):
@@ -523,42 +563,17 @@ def drift(
     scale = st.sg / _aero.linear_sg(
         st.coefficients.ix, st.coefficients.iy, m.spin, m.rho, b.area, b.diameter, m.velocity, st.coefficients.cm_alpha
     )
-    mpm_at, ratios, scf_fit = {}, [], None
+    mpm_at, scf_fit = {}, None
     key_mdl = resolved.model_key  # the model's inputs (``Case.model``)
     if fly_mpm:
-        # The fit's grid does not depend on the ranges asked for: one value per load; only a bullet that stops
-        # before 150 yd falls back to the farthest range asked for, remembered with it.
-        key_fit = f"{key_sh} {elevation!r}"
-        fit_rows = _memo.remember("scf-fit-rows", key_fit, lambda: _scf_fit_rows(sh, elevation, None))
-        if not fit_rows:
-            fit_rows = _memo.remember(
-                "scf-fit-rows", f"{key_fit} {flown[-1]!r}", lambda: _scf_fit_rows(sh, elevation, flown[-1])
-            )
-        fit_at = [row.range for row in fit_rows]
-        calm = resolved.calm
-        # The ScF alone (the "mpm" method not asked for) needs the fit's ranges only: the same flight for every
-        # table of the load, whatever its ranges.
         fit_only = "mpm" not in methods
-        mpm_ranges = sorted(set(fit_at) if fit_only else set(flown) | set(fit_at))
-        flight = _memo.remember(  # the file cache keeps the fit's own flight: one per load
-            "mpm-fit" if mpm_ranges == fit_at else "mpm-rows",
-            f"{calm!r} {key_mdl} {mpm_ranges!r} {m.spin!r} {sign!r} {elevation!r} {scale!r}",
-            lambda: _fly_mpm(calm, mdl, mpm_ranges, m.spin, sign, elevation, scale),
-        )
-        flown_mpm = {row.range: row for row in flight.rows}
-        fit_drops = [row.drop_bore for row in fit_rows]
-        fit_drifts = [sign * flown_mpm[x].windage for x in fit_at]
-        mpm_at = {} if fit_only else flown_mpm
-        ratios = [sd / abs(d) for sd, d in zip(fit_drifts, fit_drops) if abs(d) > 1e-6]
-    if ratios:
-        scf_fit = ScfFit(
-            value=_drift.fit_scf(fit_drops, fit_drifts),
-            start=fit_at[0],
-            end=fit_at[-1],
-            low=min(ratios),
-            high=max(ratios),
-            samples=len(ratios),
-        )
+        inputs = (sh, resolved.calm, mdl, key_sh, key_mdl, elevation, flown, m.spin, sign, scale, fit_only)
+        if fit_only:  # the ScF alone: the fitted value remembered (one small value per load in the file cache)
+            key = f"{key_sh} {elevation!r} {resolved.calm!r} {key_mdl} {m.spin!r} {sign!r} {scale!r}"
+            scf_fit = _memo.remember("scf-fit", key, lambda: _scf_fit_of(*inputs, load_only=True)[0])
+        if scf_fit is None:
+            scf_fit, flown_mpm = _scf_fit_of(*inputs)
+            mpm_at = {} if fit_only else flown_mpm
     if source == "mpm":
         scf_value = scf_fit.value if scf_fit else None
         scf_detail = (

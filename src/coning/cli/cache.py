@@ -1,6 +1,7 @@
 """The file cache of derived values (``coning.memo``'s second level) for the command line.
 
-A table's spin drift flies the modified point mass to fit the ScF, and the point mass to its zero, to Mach
+A table's spin drift flies the modified point mass to fit the ScF (the fitted ScF itself is kept too, so a
+table run again reads one small value, not the two flights), and the point mass to its zero, to Mach
 1.2 and to the ScF's fit ranges; and every run decodes its profile's TOML. These depend on the load alone
 (not on the ranges or the wind asked for: what does is remembered in the process only, so the directory
 holds a few files per load), but for a table's dynamic stability rows and its spin drift's point-mass flight
@@ -119,6 +120,12 @@ def _mpm_flight(v):
     return MpmFlight(elevation=v["elevation"], rows=tuple(MpmRow(*r) for r in v["rows"]))
 
 
+def _scf_fit(values):
+    from ..solution import ScfFit
+
+    return ScfFit(*values)
+
+
 def _dynamic(rows):
     from ..solution import DynamicRow
 
@@ -132,6 +139,7 @@ ENCODE = {
     "transonic": lambda row: list(row),
     "scf-fit-rows": lambda rows: [list(r) for r in rows],
     "mpm-fit": lambda f: {"elevation": f.elevation, "rows": [list(r) for r in f.rows]},
+    "scf-fit": lambda f: [f.value, f.start, f.end, f.low, f.high, f.samples],
     "dynamic": lambda rows: [[getattr(r, f.name) for f in fields(r)] for r in rows],
 }
 DECODE = {
@@ -141,6 +149,7 @@ DECODE = {
     "transonic": _row,
     "scf-fit-rows": lambda rows: tuple(_row(r) for r in rows),
     "mpm-fit": _mpm_flight,
+    "scf-fit": _scf_fit,
     "dynamic": _dynamic,
 }
 
