@@ -119,10 +119,10 @@ def test_a_request_that_writes_is_there_for_the_lines_after_it(tmp_path):
     assert answers["1"] == answers["2"]
 
 
-def _open(tmp_path, marker: str, **popen) -> subprocess.Popen:
-    """``coning batch --jobs 2`` running, its input and output pipes held by the test."""
+def _open(tmp_path, marker: str, jobs: str = "2", **popen) -> subprocess.Popen:
+    """``coning batch --jobs JOBS`` running, its input and output pipes held by the test."""
     return subprocess.Popen(
-        [*_command(), "batch", "--jobs", "2"],
+        [*_command(), "batch", "--jobs", jobs],
         stdin=subprocess.PIPE,
         stdout=subprocess.PIPE,
         env=_env(tmp_path, marker),
@@ -131,10 +131,11 @@ def _open(tmp_path, marker: str, **popen) -> subprocess.Popen:
     )
 
 
-def test_answers_come_as_the_requests_do(tmp_path):
+@pytest.mark.parametrize("jobs", ["1", "2"])
+def test_answers_come_as_the_requests_do(tmp_path, jobs):
     """A program may keep one batch open and wait for each answer before it writes the next request."""
     marker = uuid.uuid4().hex
-    p = _open(tmp_path, marker)
+    p = _open(tmp_path, marker, jobs)
     try:
         for k, args in enumerate([["twist"], ["jump", "--wind", "5"], ["profile", "list"], ["twist"]]):
             p.stdin.write(_lines([{"id": k, "args": args}]))
@@ -190,27 +191,54 @@ def test_a_bad_number_of_jobs_is_refused(tmp_path, jobs):
     assert "--jobs" in p.stderr.decode() and len(p.stderr.decode().splitlines()) == 1
 
 
-def test_the_line_reader_reads_as_one_process_does(monkeypatch):
-    """``batch_pool._Lines`` fed standard input in any chunks gives the lines (and the problems: too long, not
-    UTF-8) that ``batch_line._lines`` reads from the whole stream, numbered alike."""
+def _read_by_lines(data: bytes, limit: int) -> list:
+    """What a reader of whole lines gives (``readline(limit + 1)`` at a time, as one process read before
+    ``batch_line.Lines``): the reference the chunked reader is held to."""
     import io
 
-    monkeypatch.setattr(batch_line, "MAX_LINE", 8)  # the same limit in both, small enough to reach
-    monkeypatch.setattr(batch_pool, "MAX_LINE", 8)
+    stream, out, number = io.BytesIO(data), [], 0
+    while True:
+        number += 1
+        chunk = stream.readline(limit + 1)
+        if not chunk:
+            return out
+        if len(chunk) > limit and not chunk.endswith(b"\n"):
+            while True:
+                more = stream.readline(limit + 1)
+                if not more or more.endswith(b"\n"):
+                    break
+            out.append((number, (f"longer than {limit // 1024} KiB; a request is one command line",)))
+            continue
+        try:
+            out.append((number, chunk.decode("utf-8")))
+        except UnicodeDecodeError as exc:
+            out.append((number, (f"not UTF-8 (byte {exc.start + 1} of the line)",)))
+
+
+def test_the_line_reader_reads_lines_in_any_chunks(monkeypatch):
+    """``batch_line.Lines``, which one process and the workers' batch read standard input with, gives in any
+    chunks of input the lines (and the problems: too long, not UTF-8) a reader of whole lines gives, numbered
+    alike; and so does ``batch_line._lines`` on a stream."""
+    import io
+
+    monkeypatch.setattr(batch_line, "MAX_LINE", 8)  # small enough to reach
+    monkeypatch.setattr(batch_line, "READ_SIZE", 5)  # a stream read in pieces smaller than its lines
     pieces = st.sampled_from([b"a", b"bc", b"\n", b"\xff", b"\xc3\xa9", b"{}", b"x" * 7, b"\r\n", b"\xe2\x82"])
 
     @settings(max_examples=300, deadline=None)
     @given(st.lists(pieces, max_size=40), st.lists(st.integers(1, 9), min_size=1, max_size=8))
     def check(parts, cuts):
         data = b"".join(parts)
-        expected = list(batch_line._lines(io.TextIOWrapper(io.BufferedReader(io.BytesIO(data)))))
-        reader, got, at, k = batch_pool._Lines(), [], 0, 0
+        expected = _read_by_lines(data, 8)
+        reader, got, at, k = batch_line.Lines(), [], 0, 0
         while at < len(data):
             size = cuts[k % len(cuts)]
             got += reader.feed(data[at : at + size])
             at, k = at + size, k + 1
         got += reader.feed(b"", end=True)
         assert got == expected
+        stream = io.TextIOWrapper(io.BufferedReader(io.BytesIO(data)), encoding="utf-8")
+        assert list(batch_line._lines(stream)) == expected
 
     check()
 

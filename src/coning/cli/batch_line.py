@@ -27,40 +27,71 @@ INTERRUPTED = 130
 
 MAX_LINE = 1 << 20  # bytes in one request line; a command line is a few hundred
 MAX_DEPTH = 32  # nesting of an id; JSON nested deeper is refused before it is parsed
+READ_SIZE = 1 << 16  # bytes of standard input read at a time
 
 
 def _lines(stream):
-    """(line number, text) of each line of standard input, read as UTF-8 bytes so that one bad line is
-    answered on its own: (number, (problem,)) for a line that is not UTF-8 or is longer than ``MAX_LINE``."""
+    """(line number, text) of each line of standard input, read as UTF-8 bytes (``Lines``), each line as soon
+    as it has come (a program may wait for an answer before it writes its next line)."""
     if stream is None:
         raise IOFailure("cannot read standard input: it is closed")
     raw = getattr(stream, "buffer", None)
+    read1 = getattr(raw, "read1", None)
 
     def read() -> bytes:
         try:
             if raw is None:  # a text stream (in-process tests)
-                return stream.readline(MAX_LINE + 1).encode("utf-8", "surrogatepass")
-            return raw.readline(MAX_LINE + 1)
+                return stream.read(READ_SIZE).encode("utf-8", "surrogatepass")
+            return read1(READ_SIZE) if read1 is not None else raw.readline(MAX_LINE + 1)
         except (OSError, ValueError) as exc:  # closed or failing (EIO); ValueError: a closed file object
             raise IOFailure(f"cannot read standard input: {getattr(exc, 'strerror', None) or exc}") from None
 
-    number = 0
+    lines = Lines()
     while True:
-        number += 1
-        chunk = read()
-        if not chunk:
+        data = read()
+        yield from lines.feed(data, end=not data)
+        if not data:
             return
-        if len(chunk) > MAX_LINE and not chunk.endswith(b"\n"):
-            while True:  # skip the rest of the line without holding it
-                more = read()
-                if not more or more.endswith(b"\n"):
-                    break
-            yield number, (f"longer than {MAX_LINE // 1024} KiB; a request is one command line",)
-            continue
+
+
+class Lines:
+    """Standard input's bytes, fed in chunks of any size -> (line number, text) or (line number, (problem,)),
+    so that one bad line is answered on its own: a line whose newline is not within ``MAX_LINE + 1`` bytes is
+    one problem (skipped, not held), and so is one that is not UTF-8. One process and the workers' batch both
+    read with it."""
+
+    def __init__(self):
+        self.buffer = bytearray()
+        self.number = 0
+        self.skipping = False  # inside a line too long to hold
+
+    def feed(self, data: bytes, end: bool = False) -> list:
+        out = []
+        self.buffer += data
+        while True:
+            at = self.buffer.find(b"\n")
+            if at < 0:
+                if self.skipping or len(self.buffer) > MAX_LINE:
+                    self.buffer.clear()
+                    self.skipping = True
+                if end and (self.buffer or self.skipping):
+                    out.append(self._line(bytes(self.buffer), too_long=self.skipping))
+                    self.buffer.clear()
+                    self.skipping = False
+                return out
+            chunk = bytes(self.buffer[: at + 1])
+            del self.buffer[: at + 1]
+            out.append(self._line(chunk, too_long=self.skipping or len(chunk) > MAX_LINE + 1))
+            self.skipping = False
+
+    def _line(self, chunk: bytes, too_long: bool):
+        self.number += 1
+        if too_long:
+            return self.number, (f"longer than {MAX_LINE // 1024} KiB; a request is one command line",)
         try:
-            yield number, chunk.decode("utf-8")
+            return self.number, chunk.decode("utf-8")
         except UnicodeDecodeError as exc:
-            yield number, (f"not UTF-8 (byte {exc.start + 1} of the line)",)
+            return self.number, (f"not UTF-8 (byte {exc.start + 1} of the line)",)
 
 
 def _dumps(doc: dict, number: int) -> str:

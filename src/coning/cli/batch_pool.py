@@ -26,9 +26,8 @@ import signal
 import sys
 
 from ..errors import IOFailure
-from .batch_line import BAD_REQUEST, INTERNAL, INTERRUPTED, MAX_DEPTH, MAX_LINE, _dumps, _error, run_line
+from .batch_line import BAD_REQUEST, INTERNAL, INTERRUPTED, MAX_DEPTH, READ_SIZE, Lines, _dumps, _error, run_line
 
-READ_SIZE = 1 << 16
 IN_FLIGHT = 256  # lines read and not yet answered, at most
 HOMES = 4096  # command lines whose worker is remembered (the oldest goes first)
 MAX_JOBS = 64
@@ -68,45 +67,6 @@ def _core_args(line: str, core: tuple[str, ...]) -> list[str] | None:
     if type(args) is not list or not args or not all(type(a) is str for a in args) or args[0] not in core:
         return None
     return args
-
-
-class _Lines:
-    """Standard input's bytes -> (line number, text) or (line number, (problem,)), as ``batch_line._lines`` reads
-    them: a line whose newline is not within ``MAX_LINE + 1`` bytes is one problem, and so is one that is not
-    UTF-8; a line too long is skipped, not held."""
-
-    def __init__(self):
-        self.buffer = bytearray()
-        self.number = 0
-        self.skipping = False  # inside a line too long to hold
-
-    def feed(self, data: bytes, end: bool = False) -> list:
-        out = []
-        self.buffer += data
-        while True:
-            at = self.buffer.find(b"\n")
-            if at < 0:
-                if self.skipping or len(self.buffer) > MAX_LINE:
-                    self.buffer.clear()
-                    self.skipping = True
-                if end and (self.buffer or self.skipping):
-                    out.append(self._line(bytes(self.buffer), too_long=self.skipping))
-                    self.buffer.clear()
-                    self.skipping = False
-                return out
-            chunk = bytes(self.buffer[: at + 1])
-            del self.buffer[: at + 1]
-            out.append(self._line(chunk, too_long=self.skipping or len(chunk) > MAX_LINE + 1))
-            self.skipping = False
-
-    def _line(self, chunk: bytes, too_long: bool):
-        self.number += 1
-        if too_long:
-            return self.number, (f"longer than {MAX_LINE // 1024} KiB; a request is one command line",)
-        try:
-            return self.number, chunk.decode("utf-8")
-        except UnicodeDecodeError as exc:
-            return self.number, (f"not UTF-8 (byte {exc.start + 1} of the line)",)
 
 
 class _Entry:
@@ -198,7 +158,7 @@ class _Pool:
         self.workers: list[_Worker | None] = [None] * jobs
         # poll, not epoll: standard input may be a regular file, which epoll refuses (and poll finds ready)
         self.selector = getattr(selectors, "PollSelector", selectors.SelectSelector)()
-        self.lines = _Lines()
+        self.lines = Lines()
         self.queue: collections.deque[_Entry] = collections.deque()
         self.by_number: dict[int, _Entry] = {}
         self.home: dict[tuple[str, ...], int] = {}  # a request's command line -> the worker that answered it
